@@ -1,0 +1,27 @@
+#pragma once
+// A fiber centreline as read from a source (curve file, later gmsh), before discretisation.
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "lib/math.hpp"
+
+namespace fiberdem::geometry {
+
+/// A geometry input problem; the message names the file, line or entity, and what is valid.
+struct GeometryError : std::runtime_error {
+    using std::runtime_error::runtime_error;
+};
+
+struct Centreline {
+    std::vector<Vec3> points;      ///< polyline vertices [m], consecutive duplicates removed
+    std::vector<Vec3> velocities;  ///< empty, or the initial velocity at each vertex [m/s]
+    bool closed = false;           ///< a ring: last sphere bonds to the first
+    std::string label;             ///< where it came from, for messages: "fibers.csv: fiber 3"
+
+    /// Length along the polyline [m] (including the closing segment of a ring).
+    double length() const;
+};
+
+}  // namespace fiberdem::geometry

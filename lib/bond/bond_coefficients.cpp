@@ -1,0 +1,44 @@
+#include "lib/bond/bond_coefficients.hpp"
+
+#include <cmath>
+
+#include "lib/math.hpp"
+
+namespace fiberdem {
+
+BondCoefficients BondCoefficients::from_materials(const BondSphere& i, const BondSphere& j,
+                                                  double s_0, double s_max) {
+    const FiberMaterial& a = i.material;
+    const FiberMaterial& b = j.material;
+    BondCoefficients c{};
+    // The seed prints (1 - nu_j) in the second term; that would make forces depend on the
+    // numbering of the spheres. The symmetric form is used (DESIGN.md §3.1).
+    c.Y_star = 1.0 / ((1.0 - sqr(a.nu)) / a.Y + (1.0 - sqr(b.nu)) / b.Y);
+    c.G_star =
+        1.0 / (2.0 * (2.0 - a.nu) * (1.0 + a.nu) / a.Y + 2.0 * (2.0 - b.nu) * (1.0 + b.nu) / b.Y);
+    c.r_star = i.r * j.r / (i.r + j.r);
+    c.m_star = i.m * j.m / (i.m + j.m);
+    c.I_star = i.I * j.I / (i.I + j.I);
+    c.A = pi * sqr(c.r_star);
+    c.I_area = pi * sqr(sqr(c.r_star)) / 4.0;
+    const double J_area = 2.0 * c.I_area;
+
+    c.s_0 = s_0;
+    c.s_max = s_max;
+    c.k_n = c.Y_star * c.A / s_0;
+    c.k_t = c.G_star * c.A / s_0;
+    c.k_b = c.Y_star * c.I_area / s_0;
+    c.k_tw = c.G_star * J_area / s_0;
+
+    // The pair damping ratio of the seed: D = d / (2 sqrt(k m*)). Damping ratios may differ
+    // between the two materials; the mean is used so that the coefficient stays symmetric.
+    const double D_n = 0.5 * (a.D_n + b.D_n);
+    const double D_t = 0.5 * (a.D_t + b.D_t);
+    c.d_n = 2.0 * D_n * std::sqrt(c.k_n * c.m_star);
+    c.d_t = 2.0 * D_t * std::sqrt(c.k_t * c.m_star);
+    c.d_b = 2.0 * D_t * std::sqrt(c.k_b * c.I_star);
+    c.d_tw = 2.0 * D_t * std::sqrt(c.k_tw * c.I_star);
+    return c;
+}
+
+}  // namespace fiberdem

@@ -1,0 +1,13 @@
+#pragma once
+// Base contact model material data (LIGGGHTS names, DESIGN.md §4).
+
+namespace fiberdem {
+
+struct ContactMaterial {
+    double E;    ///< youngsModulus [Pa]
+    double nu;   ///< poissonsRatio [-]
+    double e;    ///< coefficientRestitution [-], in (0, 1]
+    double mu;   ///< coefficientFriction [-], >= 0
+};
+
+}  // namespace fiberdem
