@@ -28,12 +28,13 @@ struct MaterialSpec {
 };
 
 struct SimulationSpec {
-    double duration = 0.0;           ///< [s]
-    std::optional<double> dt;        ///< [s]; empty = "auto"
-    double dt_safety = 0.5;          ///< fraction of the critical step used by dt = auto
-    double output_interval = 0.0;    ///< [s]; 0 = only the first and last state
-    Vec3 gravity{0.0, 0.0, -9.81};   ///< [m/s^2]
-    bool bending = true;             ///< bond bending/twisting resistance (off = seed model)
+    double duration = 0.0;          ///< [s]
+    std::optional<double> dt;       ///< [s]; empty = "auto"
+    double dt_safety = 0.5;         ///< fraction of the critical step used by dt = auto
+    double output_interval = 0.0;   ///< [s]; 0 = only the first and last state
+    Vec3 gravity{0.0, 0.0, -9.81};  ///< [m/s^2]
+    bool bending = true;            ///< bond bending/twisting resistance (off = seed model)
+    double viscous_damping = 0.0;   ///< background drag c [1/s]: F = -c m v, T = -c I omega
 };
 
 struct FiberSpec {
@@ -45,16 +46,16 @@ struct FiberSpec {
     int material = 0;                  ///< index into Scene::materials
     bool keep_original_shape = false;  ///< on: rest shape = inserted shape; off: straight
     geometry::Fit fit = geometry::Fit::spacing;
-    int fixed_first = 0;               ///< clamp the first k spheres of every fiber of this source
-    int fixed_last = 0;                ///< clamp the last k spheres
-    Vec3 velocity = Vec3::Zero();      ///< initial velocity added to every sphere [m/s]
+    int fixed_first = 0;           ///< clamp the first k spheres of every fiber of this source
+    int fixed_last = 0;            ///< clamp the last k spheres
+    Vec3 velocity = Vec3::Zero();  ///< initial velocity added to every sphere [m/s]
 };
 
 struct WallSpec {
-    std::string key;         ///< "walls[0]"
-    Vec3 point = Vec3::Zero();   ///< a point on the plane [m]
-    Vec3 normal{0, 0, 1};        ///< unit normal, pointing into the domain
-    int material = 0;            ///< index into Scene::materials
+    std::string key;            ///< "walls[0]"
+    Vec3 point = Vec3::Zero();  ///< a point on the plane [m]
+    Vec3 normal{0, 0, 1};       ///< unit normal, pointing into the domain
+    int material = 0;           ///< index into Scene::materials
 };
 
 struct Scene {

@@ -6,6 +6,7 @@ add_library(fiberdem_geometry STATIC
   centreline.cpp
   curve_file.cpp
   discretise.cpp
+  overlap.cpp
 )
 target_include_directories(fiberdem_geometry PUBLIC ${PROJECT_SOURCE_DIR} ${GMSH_INCLUDE_DIR})
 target_link_libraries(fiberdem_geometry PUBLIC Eigen3::Eigen ${GMSH_LIBRARY} PRIVATE fiberdem_warnings)

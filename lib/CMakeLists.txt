@@ -8,6 +8,7 @@ add_library(fiberdem_lib STATIC
   contact/hertz_mindlin.cpp
   wall/plane_wall.cpp
   force/gravity.cpp
+  force/viscous_damping.cpp
   integrate/velocity_verlet.cpp
   simulation.cpp
 )

@@ -1,0 +1,56 @@
+#include "app/cli.hpp"
+
+#include <CLI/CLI.hpp>
+#include <iostream>
+
+#include "app/run.hpp"
+
+namespace fiberdem::app {
+
+int main_cli(int argc, char** argv) {
+    CLI::App cli{"fiberdem: flexible fibers in the discrete element method"};
+    cli.set_version_flag("--version", std::string("fiberdem ") + FIBERDEM_VERSION);
+    cli.require_subcommand(1);
+
+    RunOptions run;
+    std::string out;
+    long steps = -1;
+    double duration = -1.0;
+    bool quiet = false;
+    CLI::App* run_cmd = cli.add_subcommand("run", "run a scene file and write its VTU/PVD series");
+    run_cmd->add_option("scene", run.scene, "scene file (TOML)")
+        ->required()
+        ->check(CLI::ExistingFile);
+    run_cmd->add_option("--out,-o", out, "output directory (default: out/<scene folder name>)");
+    run_cmd->add_flag("--dry-run", run.dry_run, "print the pipeline and time step, write nothing");
+    run_cmd->add_option("--steps", steps, "number of steps (overrides simulation.duration)")
+        ->check(CLI::PositiveNumber);
+    run_cmd
+        ->add_option("--duration", duration, "simulated time [s] (overrides simulation.duration)")
+        ->check(CLI::PositiveNumber);
+    run_cmd->add_flag("--quiet,-q", quiet, "no progress line");
+
+    try {
+        cli.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        return cli.exit(e);
+    }
+
+    if (*run_cmd) {
+        run.out = out.empty() ? std::filesystem::path("out") /
+                                    std::filesystem::absolute(run.scene).parent_path().filename()
+                              : std::filesystem::path(out);
+        if (steps > 0) run.steps = steps;
+        if (duration > 0) run.duration = duration;
+        run.progress = !quiet;
+        try {
+            return static_cast<int>(run_scene(run));
+        } catch (const std::exception& e) {
+            std::cerr << "error: " << e.what() << "\n";
+            return static_cast<int>(RunStatus::failed);
+        }
+    }
+    return 1;
+}
+
+}  // namespace fiberdem::app

@@ -1,0 +1,50 @@
+#include "app/output/energy_csv.hpp"
+
+#include <cstdio>
+#include <stdexcept>
+#include <utility>
+
+namespace fiberdem::app {
+
+EnergyCsv::EnergyCsv(std::filesystem::path path, std::vector<std::string> columns)
+    : path_(std::move(path)), columns_(std::move(columns)) {
+    // Names go into the header unquoted, so they must not need quoting.
+    if (columns_.empty()) throw std::invalid_argument(path_.string() + ": no columns");
+    for (const std::string& name : columns_) {
+        if (name.empty() || name.find_first_of(",\"\r\n") != std::string::npos) {
+            throw std::invalid_argument(path_.string() + ": column name \"" + name +
+                                        "\" must be non-empty without comma, quote or newline");
+        }
+    }
+
+    out_.open(path_, std::ios::out | std::ios::trunc);
+    if (!out_) throw std::runtime_error(path_.string() + ": cannot open for writing");
+    for (std::size_t c = 0; c < columns_.size(); ++c) {
+        if (c > 0) out_ << ',';
+        out_ << columns_[c];
+    }
+    out_ << '\n' << std::flush;
+    if (!out_) throw std::runtime_error(path_.string() + ": cannot write the header");
+}
+
+void EnergyCsv::row(const std::vector<double>& values) {
+    if (values.size() != columns_.size()) {
+        throw std::invalid_argument(path_.string() + ": row has " + std::to_string(values.size()) +
+                                    " values, expected " + std::to_string(columns_.size()) +
+                                    " (one per column)");
+    }
+    // The whole line is formatted first and written at once, so a flushed file ends in whole rows.
+    std::string line;
+    char buffer[32];
+    for (std::size_t c = 0; c < values.size(); ++c) {
+        if (c > 0) line += ',';
+        std::snprintf(buffer, sizeof buffer, "%.17g", values[c]);
+        line += buffer;
+    }
+    line += '\n';
+    out_.write(line.data(), static_cast<std::streamsize>(line.size()));
+    out_.flush();
+    if (!out_) throw std::runtime_error(path_.string() + ": cannot write a row");
+}
+
+}  // namespace fiberdem::app

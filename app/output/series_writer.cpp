@@ -1,0 +1,71 @@
+#include "app/output/series_writer.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+#include <utility>
+
+#include "app/output/atomic_file.hpp"
+#include "app/output/vtu_writer.hpp"
+
+namespace fiberdem::app {
+namespace {
+
+/// "<stem>_NNNNNN.vtu" with the step index zero-padded to 6 digits.
+std::string numbered_file(const char* stem, std::size_t index) {
+    char buffer[64];
+    std::snprintf(buffer, sizeof buffer, "%s_%06zu.vtu", stem, index);
+    return buffer;
+}
+
+}  // namespace
+
+void write_json(const std::filesystem::path& path, const nlohmann::json& value) {
+    write_text_file_atomically(path, value.dump(2) + "\n");
+}
+
+SeriesWriter::SeriesWriter(std::filesystem::path directory)
+    : directory_(std::move(directory)),
+      particles_(directory_ / "particles.pvd"),
+      bonds_(directory_ / "bonds.pvd"),
+      walls_(directory_ / "walls.pvd") {
+    std::filesystem::create_directories(directory_);
+}
+
+void SeriesWriter::write_walls(const WallMesh& walls) {
+    if (walls_written_) {
+        throw std::logic_error(walls_.path().string() + ": walls are written once per run");
+    }
+    const std::string file = "walls.vtu";
+    write_walls_vtu(directory_ / file, walls);
+    walls_.add(0.0, file);
+    walls_.write();
+    walls_written_ = true;
+}
+
+void SeriesWriter::write_step(std::size_t index, double time, const Particles& particles,
+                              const ForceTorque& ft, const Bonds& bonds,
+                              const BondObservables& observables) {
+    // Check the time first, so a rejected step leaves no file behind.
+    if (!std::isfinite(time) ||
+        (!particles_.entries().empty() && !(time > particles_.entries().back().time))) {
+        char buffer[64];
+        std::snprintf(buffer, sizeof buffer, "%.17g", time);
+        throw std::invalid_argument(directory_.string() + ": step " + std::to_string(index) +
+                                    " at time " + buffer +
+                                    " must be finite and later than the previous step");
+    }
+
+    // Data files first, then the collections that point to them.
+    const std::string particles_file = numbered_file("particles", index);
+    const std::string bonds_file = numbered_file("bonds", index);
+    write_particles_vtu(directory_ / particles_file, particles, ft);
+    write_bonds_vtu(directory_ / bonds_file, particles, bonds, observables);
+    particles_.add(time, particles_file);
+    bonds_.add(time, bonds_file);
+    particles_.write();
+    bonds_.write();
+}
+
+}  // namespace fiberdem::app

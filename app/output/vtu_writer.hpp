@@ -1,0 +1,39 @@
+#pragma once
+// VTK XML unstructured-grid (.vtu) writers for spheres, bonds and walls (DESIGN.md §6). Files are
+// binary, appended, zlib-compressed (the appended data base64-encoded, which meshio reads
+// reliably), with Float64 points and real arrays (so doubles round-trip exactly) and Int32 integer
+// arrays. Each is replaced atomically (written to "<path>.tmp", then renamed), so a .vtu that
+// exists is complete. No VTK type appears here: VTK stays inside vtu_writer.cpp.
+
+#include <filesystem>
+
+#include "app/output/wall_mesh.hpp"
+#include "lib/state/bonds.hpp"
+#include "lib/state/particles.hpp"
+
+namespace fiberdem::app {
+
+/// Writes one VTK_VERTEX per sphere, at its centre x [m]. Point data, one tuple per sphere:
+/// `id` (int, the sphere index), `fiber_id` (int), `radius` [m], `mass` [kg], `fixed` (uint8, 1 if
+/// held), `velocity` [m/s] (3), `angular_velocity` [rad/s] (3, world frame), `force` [N] (3),
+/// `torque` [N m] (3, world frame), `orientation` (4: w, x, y, z of world_from_body).
+/// Throws std::runtime_error naming `path` if an array of `particles` or `ft` has the wrong length
+/// or the file cannot be written.
+void write_particles_vtu(const std::filesystem::path& path, const Particles& particles,
+                         const ForceTorque& ft);
+
+/// Writes the bond network: the points are all sphere centres x [m] (so point id = sphere id) and
+/// there is one VTK_LINE (i, j) per bond listed in `observables.bond`, in that order. Cell data:
+/// `bond_id` (int, index into `bonds`), `normal_force` [N], `shear_force` [N] (magnitude),
+/// `bending_moment` [N m] (magnitude), `twist_moment` [N m], `strain` ((s - s_0)/s_0, 1),
+/// `energy` [J]. Throws std::runtime_error naming `path` if the observables' arrays differ in
+/// length, a listed bond is out of range or broken, or the file cannot be written.
+void write_bonds_vtu(const std::filesystem::path& path, const Particles& particles,
+                     const Bonds& bonds, const BondObservables& observables);
+
+/// Writes the wall triangles (VTK_TRIANGLE) with cell data `wall_id` (int). Vertices in [m].
+/// Throws std::runtime_error naming `path` if `wall_id` and `triangles` differ in length, a vertex
+/// index is out of range, or the file cannot be written.
+void write_walls_vtu(const std::filesystem::path& path, const WallMesh& walls);
+
+}  // namespace fiberdem::app

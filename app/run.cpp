@@ -1,0 +1,323 @@
+#include "app/run.hpp"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "app/build_model.hpp"
+#include "app/output/energy_csv.hpp"
+#include "app/output/series_writer.hpp"
+#include "app/output/wall_mesh.hpp"
+#include "lib/bond/bond_term.hpp"
+#include "lib/simulation.hpp"
+
+namespace fiberdem::app {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) {
+    return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+std::string fmt(double x, int precision = 4) {
+    std::ostringstream s;
+    s.precision(precision);
+    s << x;
+    return s.str();
+}
+
+// A square patch of each infinite plane, large enough to frame the scene, for ParaView.
+WallMesh plane_patches(const std::vector<PlaneWall>& walls, const Box& box) {
+    WallMesh mesh;
+    const Vec3 centre = 0.5 * (box.lo + box.hi);
+    const double half = std::max(0.75 * (box.hi - box.lo).norm(), 1e-6);
+    for (std::size_t w = 0; w < walls.size(); ++w) {
+        const Vec3& n = walls[w].normal;
+        const Vec3 c = centre - (centre - walls[w].point).dot(n) * n;
+        const Vec3 u = n.unitOrthogonal();
+        const Vec3 v = n.cross(u);
+        const int base = static_cast<int>(mesh.vertices.size());
+        for (const auto& [a, b] : {std::pair{-1, -1}, {1, -1}, {1, 1}, {-1, 1}})
+            mesh.vertices.push_back(c + half * (a * u + b * v));
+        mesh.triangles.push_back({base, base + 1, base + 2});
+        mesh.triangles.push_back({base, base + 2, base + 3});
+        mesh.wall_id.push_back(static_cast<int>(w));
+        mesh.wall_id.push_back(static_cast<int>(w));
+    }
+    return mesh;
+}
+
+nlohmann::json limits_json(const std::vector<TimeStepLimit>& limits) {
+    nlohmann::json a = nlohmann::json::array();
+    for (const auto& l : limits)
+        a.push_back({{"term", l.term},
+                     {"mode", l.mode},
+                     {"dt_critical_s", l.dt},
+                     {"omega_rad_per_s", l.omega},
+                     {"zeta", l.zeta}});
+    return a;
+}
+
+nlohmann::json scene_json(const Scene& s) {
+    nlohmann::json j;
+    j["file"] = s.file.string();
+    j["simulation"] = {
+        {"duration_s", s.simulation.duration},
+        {"dt", s.simulation.dt ? nlohmann::json(*s.simulation.dt) : "auto"},
+        {"dt_safety", s.simulation.dt_safety},
+        {"output_interval_s", s.simulation.output_interval},
+        {"gravity_m_per_s2",
+         {s.simulation.gravity.x(), s.simulation.gravity.y(), s.simulation.gravity.z()}},
+        {"bending", s.simulation.bending}};
+    for (const auto& m : s.materials)
+        j["materials"][m.name] = {{"density", m.density},
+                                  {"fiberStiffnessYM", m.fiber.Y},
+                                  {"fiberPoissonsRatio", m.fiber.nu},
+                                  {"fiberNormalDampingRatio", m.fiber.D_n},
+                                  {"fiberTangentialDampingRatio", m.fiber.D_t},
+                                  {"youngsModulus", m.contact.E},
+                                  {"poissonsRatio", m.contact.nu},
+                                  {"coefficientRestitution", m.contact.e},
+                                  {"coefficientFriction", m.contact.mu}};
+    for (const auto& f : s.fibers)
+        j["fibers"].push_back({{"file", f.file.string()},
+                               {"material", s.materials[f.material].name},
+                               {"radius", f.radius},
+                               {"spacing", f.spacing},
+                               {"maxDistanceBond", f.max_distance_bond},
+                               {"keep_original_shape", f.keep_original_shape},
+                               {"fit", f.fit == geometry::Fit::spacing ? "spacing" : "length"},
+                               {"fixed_first", f.fixed_first},
+                               {"fixed_last", f.fixed_last}});
+    for (const auto& w : s.walls)
+        j["walls"].push_back({{"type", "plane"},
+                              {"point", {w.point.x(), w.point.y(), w.point.z()}},
+                              {"normal", {w.normal.x(), w.normal.y(), w.normal.z()}},
+                              {"material", s.materials[w.material].name}});
+    return j;
+}
+
+class Progress {
+  public:
+    Progress(bool enabled, long total) : enabled_(enabled && isatty(2)), total_(total) {}
+    void update(long step, double time) {
+        if (!enabled_) return;
+        const double elapsed = seconds_since(t0_);
+        if (elapsed - last_ < 0.5 && step != total_) return;
+        last_ = elapsed;
+        const double frac = static_cast<double>(step) / static_cast<double>(total_);
+        const double eta = frac > 0 ? elapsed * (1.0 - frac) / frac : 0.0;
+        std::fprintf(stderr, "\rstep %ld/%ld  t = %.4g s  %5.1f%%  ETA %.0f s   ", step, total_,
+                     time, 100.0 * frac, eta);
+        if (step == total_) std::fprintf(stderr, "\n");
+    }
+
+  private:
+    bool enabled_;
+    long total_;
+    Clock::time_point t0_ = Clock::now();
+    double last_ = -1.0;
+};
+
+void print_pipeline(std::ostream& os, const Scene& scene, const Model& model, const Simulation& sim,
+                    const std::vector<TimeStepLimit>& limits, double dt, long steps) {
+    const Box box = bounding_box(model.particles);
+    os << "scene     " << scene.file.string() << "\n";
+    os << "model     " << model.fibers.size() << " fibers, " << model.particles.size()
+       << " spheres, " << model.bonds.size() << " bonds, " << model.walls.size() << " walls\n";
+    os << "bounds    [" << box.lo.transpose() << "] .. [" << box.hi.transpose() << "] m\n";
+    for (const auto& note : model.notes) os << "note      " << note << "\n";
+    os << "pipeline\n";
+    for (const auto& term : sim.terms())
+        os << "  - " << term->name() << ": " << term->describe() << "\n";
+    os << "  - velocity Verlet, exact rotation of the orientation\n";
+    os << "time step limits\n";
+    const auto gov = governing_limit(limits);
+    for (const auto& l : limits)
+        os << "  " << l.term << " / " << l.mode << ": dt_c = " << fmt(l.dt) << " s (omega "
+           << fmt(l.omega) << " rad/s, zeta " << fmt(l.zeta) << ")"
+           << (gov && l.dt == gov->dt ? "  <- governs" : "") << "\n";
+    os << "dt        " << fmt(dt, 6) << " s"
+       << (scene.simulation.dt ? " (given)"
+                               : " (auto: " + fmt(scene.simulation.dt_safety) + " x critical)")
+       << ", " << steps << " steps\n";
+}
+
+}  // namespace
+
+RunStatus run_scene(const RunOptions& opt) {
+    const auto t_setup = Clock::now();
+    Scene scene;
+    Model model;
+    try {
+        scene = load_scene(opt.scene);
+        if (opt.duration) scene.simulation.duration = *opt.duration;
+        model = build_model(scene);
+    } catch (const SceneError& e) {
+        std::cerr << "error: " << e.what() << "\n";
+        return RunStatus::bad_input;
+    }
+
+    auto terms = assemble_terms(scene, model);
+    std::vector<TimeStepLimit> limits;
+    for (const auto& t : terms) {
+        auto l = t->time_step_limits(model.particles);
+        limits.insert(limits.end(), l.begin(), l.end());
+    }
+    const auto gov = governing_limit(limits);
+    double dt = 0.0;
+    if (scene.simulation.dt) {
+        dt = *scene.simulation.dt;
+        if (gov && dt > gov->dt)
+            std::cerr << "warning: dt = " << fmt(dt) << " s is above the critical step "
+                      << fmt(gov->dt) << " s of " << gov->term << " (" << gov->mode
+                      << "); the run will likely diverge. dt = \"auto\" would use "
+                      << fmt(scene.simulation.dt_safety * gov->dt) << " s\n";
+    } else if (gov) {
+        dt = scene.simulation.dt_safety * gov->dt;
+    } else {
+        // Nothing limits the step (free spheres under gravity): resolve the output interval.
+        dt = scene.simulation.duration / 1000.0;
+    }
+    const long steps = opt.steps
+                           ? *opt.steps
+                           : static_cast<long>(std::ceil(scene.simulation.duration / dt - 1e-9));
+
+    Simulation sim(model.particles, std::move(terms), dt, energy_floor(scene, model));
+    if (opt.dry_run) {
+        print_pipeline(std::cout, scene, model, sim, limits, dt, steps);
+        return RunStatus::completed;
+    }
+    print_pipeline(std::cerr, scene, model, sim, limits, dt, steps);
+
+    // Output goes to OUT.partial and is renamed to OUT when the run ends, so that a directory
+    // named OUT is always complete.
+    namespace fs = std::filesystem;
+    const fs::path final_dir = opt.out;
+    const fs::path dir = final_dir.string() + ".partial";
+    std::error_code ec;
+    fs::remove_all(dir, ec);
+    SeriesWriter writer(dir);
+    if (!model.walls.empty())
+        writer.write_walls(plane_patches(model.walls, bounding_box(model.particles)));
+
+    const std::vector<std::string> columns = {"step",
+                                              "time",
+                                              "kinetic",
+                                              "elastic",
+                                              "gravity",
+                                              "dissipated",
+                                              "total",
+                                              "momentum_x",
+                                              "momentum_y",
+                                              "momentum_z",
+                                              "angular_momentum_x",
+                                              "angular_momentum_y",
+                                              "angular_momentum_z",
+                                              "intact_bonds"};
+    EnergyCsv csv(dir / "energy.csv", columns);
+
+    nlohmann::json info;
+    info["version"] = FIBERDEM_VERSION;
+    info["scene"] = scene_json(scene);
+    info["dt_s"] = dt;
+    info["dt_auto"] = !scene.simulation.dt.has_value();
+    info["time_step_limits"] = limits_json(limits);
+    if (gov) info["governing_limit"] = gov->term + " / " + gov->mode;
+    for (const auto& t : sim.terms())
+        info["pipeline"].push_back({{"term", t->name()}, {"what", t->describe()}});
+    info["spheres"] = model.particles.size();
+    info["bonds"] = model.bonds.size();
+    info["fibers"] = model.fibers.size();
+    info["notes"] = model.notes;
+    info["steps_planned"] = steps;
+    info["status"] = "running";
+    write_json(dir / "run.json", info);
+
+    std::size_t output_index = 0;
+    double output_seconds = 0.0;
+    auto output = [&]() {
+        const auto t0 = Clock::now();
+        const BondObservables obs = observe_bonds(sim.particles(), model.bonds, model.bending);
+        writer.write_step(output_index++, sim.time(), sim.particles(), sim.forces(), model.bonds,
+                          obs);
+        const EnergyBalance& e = sim.energy();
+        const Momentum mom = momentum(sim.particles());
+        csv.row({static_cast<double>(sim.steps()), sim.time(), e.kinetic, e.elastic, e.external,
+                 e.dissipated, e.total(), mom.linear.x(), mom.linear.y(), mom.linear.z(),
+                 mom.angular.x(), mom.angular.y(), mom.angular.z(),
+                 static_cast<double>(model.bonds.count_intact())});
+        output_seconds += seconds_since(t0);
+    };
+
+    const double setup_seconds = seconds_since(t_setup);
+    output();
+    // Outputs every output_every steps: output times are exact multiples of dt.
+    const double interval = scene.simulation.output_interval;
+    const long output_every =
+        interval > 0 ? std::max(1L, std::lround(interval / dt)) : std::numeric_limits<long>::max();
+    Progress progress(opt.progress, steps);
+    const auto t_loop = Clock::now();
+    RunStatus status = RunStatus::completed;
+    std::string failure;
+    long last_output_step = 0;
+    for (long s = 1; s <= steps; ++s) {
+        sim.step();
+        if (sim.divergence()) {
+            std::ostringstream m;
+            m << "step " << s << " (t = " << fmt(sim.time(), 6) << " s): " << *sim.divergence()
+              << ". dt = " << fmt(dt) << " s";
+            if (gov)
+                m << "; the fastest term is " << gov->term << " (" << gov->mode
+                  << ") with critical step " << fmt(gov->dt)
+                  << " s; a dt that would work: " << fmt(scene.simulation.dt_safety * gov->dt)
+                  << " s (or dt = \"auto\")";
+            m << ". The output keeps the last good state.";
+            failure = m.str();
+            status = RunStatus::diverged;
+            break;
+        }
+        if (s % output_every == 0) {
+            output();
+            last_output_step = s;
+        }
+        progress.update(s, sim.time());
+    }
+    if (status == RunStatus::completed && last_output_step != steps && steps > 0) output();
+    const double loop_seconds = seconds_since(t_loop);
+
+    info["status"] = status == RunStatus::completed ? "completed" : "diverged";
+    if (!failure.empty()) info["error"] = failure;
+    info["steps"] = sim.steps();
+    info["time_s"] = sim.time();
+    info["outputs"] = output_index;
+    info["intact_bonds"] = model.bonds.count_intact();
+    info["timings_s"] = {{"setup", setup_seconds},
+                         {"loop", loop_seconds},
+                         {"output", output_seconds},
+                         {"sphere_steps_per_s",
+                          loop_seconds > 0 ? static_cast<double>(model.particles.size()) *
+                                                 static_cast<double>(sim.steps()) / loop_seconds
+                                           : 0.0}};
+    write_json(dir / "run.json", info);
+
+    fs::remove_all(final_dir, ec);
+    fs::rename(dir, final_dir);
+    if (status == RunStatus::diverged) {
+        std::cerr << "error: " << failure << "\n";
+        return status;
+    }
+    std::cerr << "done      " << sim.steps() << " steps in " << fmt(loop_seconds) << " s, "
+              << output_index << " outputs in " << final_dir.string() << "\n";
+    return status;
+}
+
+}  // namespace fiberdem::app

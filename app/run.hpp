@@ -1,0 +1,24 @@
+#pragma once
+// `fiberdem run`: scene -> model -> pipeline -> time loop -> output (DESIGN.md §1, §6).
+
+#include <filesystem>
+#include <optional>
+
+namespace fiberdem::app {
+
+struct RunOptions {
+    std::filesystem::path scene;
+    std::filesystem::path out;       ///< output directory
+    bool dry_run = false;            ///< print the pipeline and dt, write nothing
+    std::optional<long> steps;       ///< overrides simulation.duration
+    std::optional<double> duration;  ///< overrides simulation.duration [s]
+    bool progress = true;            ///< progress line on stderr when it is a terminal
+};
+
+/// Exit status of a run.
+enum class RunStatus : int { completed = 0, bad_input = 2, diverged = 3, failed = 4 };
+
+/// Runs a scene. Messages go to stderr; the output directory is complete or absent.
+RunStatus run_scene(const RunOptions& options);
+
+}  // namespace fiberdem::app

@@ -1,0 +1,67 @@
+#include "lib/bond/bond_creation.hpp"
+
+#include <sstream>
+
+namespace fiberdem {
+
+namespace {
+
+BondSphere bond_sphere(const Particles& p, const std::vector<FiberMaterial>& materials,
+                       std::size_t i) {
+    return BondSphere{p.radius[i], p.mass[i], p.inertia[i], materials[p.material[i]]};
+}
+
+}  // namespace
+
+std::optional<std::string> create_fiber_bonds(const Particles& p,
+                                              const std::vector<FiberMaterial>& materials,
+                                              const FiberBondSpec& spec, Bonds& bonds) {
+    const std::size_t n = spec.count;
+    const std::size_t pairs = spec.closed ? n : n - 1;
+    auto at = [&](std::size_t k) { return spec.first + (k % n); };
+
+    // Validate first, so that a bad fiber creates nothing.
+    for (std::size_t k = 0; k < pairs; ++k) {
+        const double s = (p.position[at(k + 1)] - p.position[at(k)]).norm();
+        if (spec.s_max <= s) {
+            std::ostringstream m;
+            m.precision(6);
+            m << "maxDistanceBond = " << spec.s_max << " m <= the distance " << s
+              << " m of spheres " << k << " and " << (k + 1) % n
+              << ": no bond would form (maxDistanceBond must exceed the spacing)";
+            return m.str();
+        }
+    }
+    const std::size_t skips = spec.closed ? (n > 2 ? n : 0) : (n >= 2 ? n - 2 : 0);
+    for (std::size_t k = 0; k < skips; ++k) {
+        const double s2 = (p.position[at(k + 2)] - p.position[at(k)]).norm();
+        if (spec.s_max >= s2) {
+            std::ostringstream m;
+            m.precision(6);
+            m << "maxDistanceBond = " << spec.s_max << " m >= the distance " << s2
+              << " m of spheres " << k << " and " << (k + 2) % n
+              << " (next-but-one): bonds would skip a sphere";
+            return m.str();
+        }
+    }
+
+    for (std::size_t k = 0; k < pairs; ++k) {
+        const std::size_t i = at(k);
+        const std::size_t j = at(k + 1);
+        const BondEnds ends{p.position[i],    p.position[j],         p.velocity[i],
+                            p.velocity[j],    p.angular_velocity[i], p.angular_velocity[j],
+                            p.orientation[i], p.orientation[j]};
+        const double s_0 = (p.position[j] - p.position[i]).norm();
+        bonds.i.push_back(static_cast<std::int32_t>(i));
+        bonds.j.push_back(static_cast<std::int32_t>(j));
+        bonds.rest.push_back(spec.keep_original_shape
+                                 ? rest_from_current(ends, p.radius[i], p.radius[j])
+                                 : rest_straight(s_0, p.radius[i], p.radius[j]));
+        bonds.coeff.push_back(BondCoefficients::from_materials(
+            bond_sphere(p, materials, i), bond_sphere(p, materials, j), s_0, spec.s_max));
+        bonds.intact.push_back(1);
+    }
+    return std::nullopt;
+}
+
+}  // namespace fiberdem

@@ -1,0 +1,67 @@
+#include "lib/contact/hertz_mindlin.hpp"
+
+#include <cmath>
+#include <limits>
+
+namespace fiberdem {
+
+HertzMindlinCoefficients HertzMindlinCoefficients::from(const ContactMaterial& a,
+                                                        const ContactMaterial& b, double r_a,
+                                                        double r_b, double m_a, double m_b) {
+    HertzMindlinCoefficients c{};
+    c.Y_star = 1.0 / ((1.0 - sqr(a.nu)) / a.E + (1.0 - sqr(b.nu)) / b.E);
+    c.G_star =
+        1.0 / (2.0 * (2.0 - a.nu) * (1.0 + a.nu) / a.E + 2.0 * (2.0 - b.nu) * (1.0 + b.nu) / b.E);
+    // A wall is given as r = m = inf; 1/(1/x + 0) keeps the formulas finite.
+    c.R_star = 1.0 / (1.0 / r_a + 1.0 / r_b);
+    c.m_star = 1.0 / (1.0 / m_a + 1.0 / m_b);
+    // Pair restitution and friction: geometric means of the two materials.
+    const double e = std::sqrt(a.e * b.e);
+    const double log_e = std::log(e);
+    c.beta = log_e / std::sqrt(sqr(log_e) + sqr(pi));
+    c.mu = std::sqrt(a.mu * b.mu);
+    return c;
+}
+
+ContactResult hertz_mindlin(const HertzMindlinCoefficients& c, const ContactKinematics& k, Vec3& xi,
+                            double dt) {
+    ContactResult out;
+    const double sqrt_Rd = std::sqrt(c.R_star * k.delta);
+    const double S_n = 2.0 * c.Y_star * sqrt_Rd;
+    const double S_t = 8.0 * c.G_star * sqrt_Rd;
+    const double k_n = 4.0 / 3.0 * c.Y_star * sqrt_Rd;
+    const double k_t = S_t;
+    const double gamma_n = -2.0 * std::sqrt(5.0 / 6.0) * c.beta * std::sqrt(S_n * c.m_star);
+    const double gamma_t = -2.0 * std::sqrt(5.0 / 6.0) * c.beta * std::sqrt(S_t * c.m_star);
+
+    const double v_n = k.v_rel.dot(k.n);
+    const Vec3 v_t = k.v_rel - v_n * k.n;
+
+    // Normal: elastic + damping; no attraction.
+    double F_n = k_n * k.delta - gamma_n * v_n;
+    if (F_n < 0.0) F_n = 0.0;
+
+    // Tangential history: onto the current tangent plane (keeping its length), then advance.
+    const double xi_len = xi.norm();
+    xi -= xi.dot(k.n) * k.n;
+    const double xi_proj = xi.norm();
+    if (xi_proj > 0.0) xi *= xi_len / xi_proj;
+    xi += v_t * dt;
+
+    Vec3 F_t = -k_t * xi - gamma_t * v_t;
+    const double F_t_max = c.mu * F_n;
+    const double F_t_len = F_t.norm();
+    if (F_t_len > F_t_max) {
+        // Sliding: cap at Coulomb and rescale the spring so it holds the capped force.
+        F_t *= F_t_max / F_t_len;
+        xi = k_t > 0.0 ? Vec3(-F_t / k_t) : Vec3::Zero();
+        out.dissipation = gamma_n * sqr(v_n) - F_t.dot(v_t);
+    } else {
+        out.dissipation = gamma_n * sqr(v_n) + gamma_t * v_t.squaredNorm();
+    }
+    out.force_on_a = F_n * k.n + F_t;
+    out.energy = 0.4 * k_n * sqr(k.delta) + 0.5 * k_t * xi.squaredNorm();
+    return out;
+}
+
+}  // namespace fiberdem

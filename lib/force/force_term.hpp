@@ -1,0 +1,60 @@
+#pragma once
+// A force term: its coefficients and own history plus one compute function. The Simulation
+// holds the list of terms that a scene needs (DESIGN.md §1); a term the scene does not need is
+// never built.
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "lib/state/particles.hpp"
+
+namespace fiberdem {
+
+struct StepContext {
+    double time;  ///< time of the state being evaluated [s]
+    double dt;    ///< time step [s]
+};
+
+/// Energy bookkeeping a term reports for the state it just evaluated.
+struct TermEnergy {
+    double potential = 0.0;    ///< energy stored in the term (elastic, gravitational) [J]
+    double dissipation = 0.0;  ///< power its dashpots and friction dissipate, >= 0 [W]
+    double external = 0.0;     ///< potential of an external field (gravity) [J]
+
+    TermEnergy& operator+=(const TermEnergy& o) {
+        potential += o.potential;
+        dissipation += o.dissipation;
+        external += o.external;
+        return *this;
+    }
+};
+
+/// A stability limit of one mode of one term (DESIGN.md §5).
+struct TimeStepLimit {
+    std::string term;    ///< which term
+    std::string mode;    ///< which mode governs, e.g. "shear-rotation"
+    double dt = 0.0;     ///< critical step [s]: 2/omega (sqrt(1 + zeta^2) - zeta)
+    double omega = 0.0;  ///< highest angular frequency bound [rad/s]
+    double zeta = 0.0;   ///< damping ratio of that mode [-]
+};
+
+/// Critical step of a damped oscillator under (velocity) Verlet: 2/omega (sqrt(1+zeta^2) - zeta).
+inline double damped_critical_step(double omega, double zeta) {
+    return 2.0 / omega * (std::sqrt(1.0 + zeta * zeta) - zeta);
+}
+
+class ForceTerm {
+  public:
+    virtual ~ForceTerm() = default;
+    /// Short name for the pipeline listing, e.g. "cohesion fiber bonds".
+    virtual std::string name() const = 0;
+    /// One line with what the term holds, for --dry-run.
+    virtual std::string describe() const = 0;
+    /// Adds this term's forces and torques for the current state into ft.
+    virtual TermEnergy compute(const Particles& p, ForceTorque& ft, const StepContext& ctx) = 0;
+    /// Stability limits of the term's fastest modes for the current state.
+    virtual std::vector<TimeStepLimit> time_step_limits(const Particles& p) const = 0;
+};
+
+}  // namespace fiberdem

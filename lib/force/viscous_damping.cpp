@@ -1,0 +1,28 @@
+#include "lib/force/viscous_damping.hpp"
+
+#include <sstream>
+
+namespace fiberdem {
+
+std::string ViscousDampingTerm::describe() const {
+    std::ostringstream s;
+    s << "c = " << c_ << " 1/s on every sphere";
+    return s.str();
+}
+
+TermEnergy ViscousDampingTerm::compute(const Particles& p, ForceTorque& ft, const StepContext&) {
+    TermEnergy e;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        ft.force[i] -= c_ * p.mass[i] * p.velocity[i];
+        ft.torque[i] -= c_ * p.inertia[i] * p.angular_velocity[i];
+        e.dissipation += c_ * (p.mass[i] * p.velocity[i].squaredNorm() +
+                               p.inertia[i] * p.angular_velocity[i].squaredNorm());
+    }
+    return e;
+}
+
+std::vector<TimeStepLimit> ViscousDampingTerm::time_step_limits(const Particles&) const {
+    return {TimeStepLimit{name(), "drag", 2.0 / c_, 0.0, 0.0}};
+}
+
+}  // namespace fiberdem

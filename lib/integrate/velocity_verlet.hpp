@@ -1,0 +1,29 @@
+#pragma once
+// Velocity Verlet for translation and the symplectic split for the rotation of spheres
+// (DESIGN.md §5): half kick, drift (exact rotation of the quaternion by omega dt), forces, half
+// kick. Forces are evaluated with the velocities predicted at the new time, v + dt a, so that
+// velocity-dependent forces (dashpots) stay second-order accurate.
+
+#include "lib/state/particles.hpp"
+
+namespace fiberdem {
+
+class VelocityVerlet {
+  public:
+    /// First half: half kick and drift of every free sphere; leaves the predicted velocities in
+    /// p.velocity and p.angular_velocity for the force evaluation.
+    void kick_drift(Particles& p, const ForceTorque& ft, double dt);
+
+    /// Second half kick with the new forces. Returns the kinetic energy (translation + rotation)
+    /// of the new state [J].
+    double kick(Particles& p, const ForceTorque& ft, double dt);
+
+  private:
+    std::vector<Vec3> v_half_;
+    std::vector<Vec3> omega_half_;
+};
+
+/// Kinetic energy of the free spheres [J].
+double kinetic_energy(const Particles& p);
+
+}  // namespace fiberdem

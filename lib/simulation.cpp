@@ -1,0 +1,92 @@
+#include "lib/simulation.hpp"
+
+#include <cmath>
+#include <sstream>
+
+namespace fiberdem {
+
+Momentum momentum(const Particles& p) {
+    Momentum m;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        if (p.fixed[i]) continue;
+        const Vec3 mv = p.mass[i] * p.velocity[i];
+        m.linear += mv;
+        m.angular += p.position[i].cross(mv) + p.inertia[i] * p.angular_velocity[i];
+    }
+    return m;
+}
+
+Simulation::Simulation(Particles& p, std::vector<std::unique_ptr<ForceTerm>> terms, double dt,
+                       double energy_floor)
+    : p_(p), terms_(std::move(terms)), dt_(dt), energy_floor_(energy_floor) {
+    // No time passes in the initial evaluation: contact histories must not advance.
+    const TermEnergy e = evaluate_forces(0.0);
+    energy_.kinetic = kinetic_energy(p_);
+    energy_.elastic = e.potential;
+    energy_.external = e.external;
+    dissipation_power_ = e.dissipation;
+    initial_total_ = energy_.total();
+    initial_internal_ = energy_.kinetic + energy_.elastic;
+    initial_external_ = energy_.external;
+}
+
+TermEnergy Simulation::evaluate_forces(double dt) {
+    ft_.reset(p_.size());
+    TermEnergy sum;
+    const StepContext ctx{time_, dt};
+    for (auto& term : terms_) sum += term->compute(p_, ft_, ctx);
+    return sum;
+}
+
+void Simulation::step() {
+    integrator_.kick_drift(p_, ft_, dt_);
+    ++steps_;
+    time_ = static_cast<double>(steps_) * dt_;  // no accumulated round-off
+    const TermEnergy e = evaluate_forces(dt_);
+    energy_.kinetic = integrator_.kick(p_, ft_, dt_);
+    energy_.elastic = e.potential;
+    energy_.external = e.external;
+    // Trapezoidal rule on the dissipation power keeps the balance second order.
+    energy_.dissipated += 0.5 * dt_ * (dissipation_power_ + e.dissipation);
+    dissipation_power_ = e.dissipation;
+    check();
+}
+
+void Simulation::check() {
+    if (divergence_) return;
+    const double internal = energy_.kinetic + energy_.elastic;
+    if (!std::isfinite(internal) || !std::isfinite(energy_.external)) {
+        divergence_ = "the state became non-finite (NaN or inf)";
+        return;
+    }
+    // Kinetic + elastic energy can only come from the initial state and the work of the external
+    // field; energy created beyond that budget means the integration is unstable.
+    max_external_work_ = std::max(max_external_work_, initial_external_ - energy_.external);
+    const double budget = initial_internal_ + max_external_work_ + energy_floor_;
+    const double created = energy_.total() - initial_total_;
+    if (created > budget) {
+        std::ostringstream m;
+        m.precision(4);
+        m << "energy grew by " << created << " J with no work input (budget " << budget
+          << " J): the integration is unstable";
+        divergence_ = m.str();
+    }
+}
+
+std::vector<TimeStepLimit> Simulation::time_step_limits() const {
+    std::vector<TimeStepLimit> all;
+    for (const auto& term : terms_) {
+        auto l = term->time_step_limits(p_);
+        all.insert(all.end(), l.begin(), l.end());
+    }
+    return all;
+}
+
+std::optional<TimeStepLimit> governing_limit(const std::vector<TimeStepLimit>& limits) {
+    std::optional<TimeStepLimit> best;
+    for (const auto& l : limits)
+        if (!best || l.dt < best->dt) best = l;
+    return best;
+}
+
+}  // namespace fiberdem

@@ -1,0 +1,79 @@
+#pragma once
+// The time loop of one run: the assembled force terms, the integrator, the energy balance and
+// the divergence check (DESIGN.md §1, §5). Writers read it; they never change it.
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "lib/force/force_term.hpp"
+#include "lib/integrate/velocity_verlet.hpp"
+
+namespace fiberdem {
+
+struct EnergyBalance {
+    double kinetic = 0.0;     ///< translation + rotation [J]
+    double elastic = 0.0;     ///< stored in bonds and contacts [J]
+    double external = 0.0;    ///< gravitational potential [J]
+    double dissipated = 0.0;  ///< integrated dissipation since t = 0 [J]
+    /// Conserved to O(dt^2): kinetic + elastic + external + dissipated.
+    double total() const { return kinetic + elastic + external + dissipated; }
+};
+
+struct Momentum {
+    Vec3 linear = Vec3::Zero();   ///< sum m v of the free spheres [kg m/s]
+    Vec3 angular = Vec3::Zero();  ///< sum x × m v + I omega about the origin [kg m^2/s]
+};
+
+Momentum momentum(const Particles& p);
+
+class Simulation {
+  public:
+    /// Evaluates the forces of the initial state. energy_floor [J]: energy errors below it are
+    /// round-off, never divergence.
+    Simulation(Particles& p, std::vector<std::unique_ptr<ForceTerm>> terms, double dt,
+               double energy_floor);
+
+    /// Advances one step of dt. Afterwards divergence() tells whether the new state is bad.
+    void step();
+
+    double time() const { return time_; }
+    double dt() const { return dt_; }
+    std::size_t steps() const { return steps_; }
+    const Particles& particles() const { return p_; }
+    const ForceTorque& forces() const { return ft_; }
+    const std::vector<std::unique_ptr<ForceTerm>>& terms() const { return terms_; }
+    const EnergyBalance& energy() const { return energy_; }
+
+    /// Set when the last step produced a non-finite state or created energy: what happened.
+    const std::optional<std::string>& divergence() const { return divergence_; }
+
+    /// Every active term's stability limits for the current state.
+    std::vector<TimeStepLimit> time_step_limits() const;
+
+  private:
+    TermEnergy evaluate_forces(double dt);
+    void check();
+
+    Particles& p_;
+    std::vector<std::unique_ptr<ForceTerm>> terms_;
+    double dt_;
+    double energy_floor_;
+    ForceTorque ft_;
+    VelocityVerlet integrator_;
+    double time_ = 0.0;
+    std::size_t steps_ = 0;
+    EnergyBalance energy_;
+    double dissipation_power_ = 0.0;
+    double initial_total_ = 0.0;
+    double initial_internal_ = 0.0;   // kinetic + elastic at t = 0
+    double max_external_work_ = 0.0;  // largest drop of the external potential so far
+    double initial_external_ = 0.0;
+    std::optional<std::string> divergence_;
+};
+
+/// The smallest of all limits (the governing one), or nothing when no term limits dt.
+std::optional<TimeStepLimit> governing_limit(const std::vector<TimeStepLimit>& limits);
+
+}  // namespace fiberdem

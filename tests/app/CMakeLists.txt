@@ -1,0 +1,23 @@
+# --- app_output_tests: the output writers (app/output), read back with VTK's XML reader --------
+find_package(VTK 9 CONFIG REQUIRED COMPONENTS CommonCore CommonDataModel IOXML
+             HINTS "/usr/lib/x86_64-linux-gnu/cmake/paraview-5.11/vtk")
+find_package(nlohmann_json 3 CONFIG REQUIRED)
+
+add_executable(app_output_tests output_test.cpp)
+target_link_libraries(app_output_tests PRIVATE
+  fiberdem_app fiberdem_catch_main
+  VTK::CommonCore VTK::CommonDataModel VTK::IOXML
+  nlohmann_json::nlohmann_json fiberdem_warnings)
+# Each test case writes into its own subdirectory here, left in place for inspection;
+# tests/python/check_vtu_series.py can be run on app_output_test_files/series/run.
+target_compile_definitions(app_output_tests PRIVATE
+  FIBERDEM_APP_OUTPUT_TEST_DIR="${CMAKE_CURRENT_BINARY_DIR}/app_output_test_files")
+catch_discover_tests(app_output_tests)
+# --- end app_output_tests ------------------------------------------------------------------------
+
+# --- scene_tests: scene file parsing and validation (app/scene.cpp) -----------------------------
+# Each test case writes its TOML files into a fresh directory under the system temp folder.
+add_executable(scene_tests scene_test.cpp)
+target_link_libraries(scene_tests PRIVATE fiberdem_app fiberdem_catch_main fiberdem_warnings)
+catch_discover_tests(scene_tests)
+# --- end scene_tests -----------------------------------------------------------------------------

@@ -1,0 +1,15 @@
+# --- lib_tests: the engine (lib/), physics without I/O ------------------------------------------
+add_executable(lib_tests
+  bond/bond_coefficients_test.cpp
+  bond/cohesion_fiber_bond_test.cpp
+  bond/bond_creation_test.cpp
+  bond/bond_term_test.cpp
+  bond/bond_dynamics_test.cpp
+  bond/bond_time_step_test.cpp
+  contact/hertz_mindlin_test.cpp
+  wall/plane_wall_test.cpp
+  integrate/velocity_verlet_test.cpp
+)
+target_link_libraries(lib_tests PRIVATE fiberdem_lib fiberdem_catch_main fiberdem_warnings)
+catch_discover_tests(lib_tests)
+# --- end lib_tests ------------------------------------------------------------------------------
