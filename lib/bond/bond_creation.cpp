@@ -17,6 +17,12 @@ std::optional<std::string> create_fiber_bonds(const Particles& p,
                                               const std::vector<FiberMaterial>& materials,
                                               const FiberBondSpec& spec, Bonds& bonds) {
     const std::size_t n = spec.count;
+    if (n < 2 || (spec.closed && n < 3)) {
+        std::ostringstream m;
+        m << (spec.closed ? "a ring needs at least 3 spheres" : "a fiber needs at least 2 spheres")
+          << ", this one has " << n;
+        return m.str();
+    }
     const std::size_t pairs = spec.closed ? n : n - 1;
     auto at = [&](std::size_t k) { return spec.first + (k % n); };
 

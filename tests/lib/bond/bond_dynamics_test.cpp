@@ -251,8 +251,9 @@ TEST_CASE("bond dynamics: an arc without keep_original_shape relaxes to a straig
     while (sim.time() < 0.1) sim.step();
     REQUIRE_FALSE(sim.divergence());
     const double end = end_to_end(a.p);
-    std::cout << "[measured] arc (off): end-to-end / arc length " << start / arc_length
-              << " -> 1 + " << end / arc_length - 1.0 << " after " << sim.steps() << " steps\n";
+    std::cout << "[measured] arc (off): end-to-end / arc length " << start / arc_length << " -> "
+              << end / arc_length << " (relative difference " << (end - arc_length) / arc_length
+              << ") after " << sim.steps() << " steps\n";
     CHECK(std::abs(end - arc_length) <= 0.01 * arc_length);
     CHECK(a.bonds.count_intact() == a.bonds.size());
 }

@@ -1,7 +1,12 @@
 // The bond network's time-step estimate (DESIGN.md §5) against the exact stability limit of a
 // linearised pair, and the divergence check of the Simulation on either side of it.
 
+// GCC 12 reports a false -Wmaybe-uninitialized inside Eigen 3.4's eigen solver when Eigen is not
+// a system include (CMake makes it one; a plain -I does not).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include <Eigen/Eigenvalues>
+#pragma GCC diagnostic pop
 #include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
