@@ -24,10 +24,21 @@ inline double safe_sqrt(double x) {
 }
 
 /// Quaternion of the rotation by the vector `phi` [rad] (axis * angle), exact for any angle.
+/// Below 0.06 rad the series of cos(h) and sin(h)/(2h), h = angle/2, to h^6 is exact to
+/// round-off (the next term is below 2e-17) and saves the sine and cosine of every time step.
 inline Quat quat_from_rotation_vector(const Vec3& phi) {
-    const double angle = phi.norm();
-    if (angle < 1e-300) return Quat::Identity();
-    return Quat(Eigen::AngleAxisd(angle, phi / angle));
+    const double angle2 = phi.squaredNorm();
+    double c, s_over_angle;
+    if (angle2 < 3.6e-3) {
+        const double h2 = 0.25 * angle2;
+        c = 1.0 - h2 / 2.0 * (1.0 - h2 / 12.0 * (1.0 - h2 / 30.0));
+        s_over_angle = 0.5 * (1.0 - h2 / 6.0 * (1.0 - h2 / 20.0 * (1.0 - h2 / 42.0)));
+    } else {
+        const double angle = std::sqrt(angle2);
+        c = std::cos(0.5 * angle);
+        s_over_angle = std::sin(0.5 * angle) / angle;
+    }
+    return Quat(c, s_over_angle * phi.x(), s_over_angle * phi.y(), s_over_angle * phi.z());
 }
 
 }  // namespace fiberdem

@@ -49,7 +49,7 @@ TermEnergy accumulate_bond_forces(const Particles& p, Bonds& bonds, ForceTorque&
         const std::int32_t i = bonds.i[b];
         const std::int32_t j = bonds.j[b];
         const BondResult r =
-            evaluate<Bending, Damping>(bonds.coeff[b], bonds.rest[b], gather(p, i, j));
+            evaluate<Bending, Damping, false>(bonds.coeff[b], bonds.rest[b], gather(p, i, j));
         if (r.broken) {
             bonds.intact[b] = 0;
             continue;

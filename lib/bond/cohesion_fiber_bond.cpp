@@ -9,7 +9,6 @@ BondRest rest_from_current(const BondEnds& e, double r_i, double r_j) {
     BondRest rest;
     rest.a_i = e.q_i.conjugate() * n;
     rest.a_j = e.q_j.conjugate() * (-n);
-    rest.t_i = rest.a_i;
     rest.q_rel0 = e.q_i.conjugate() * e.q_j;
     rest.l_i = s_0 * r_i / (r_i + r_j);
     rest.l_j = s_0 * r_j / (r_i + r_j);
@@ -20,7 +19,6 @@ BondRest rest_straight(double s_0, double r_i, double r_j) {
     BondRest rest;
     rest.a_i = Vec3::UnitX();
     rest.a_j = -Vec3::UnitX();
-    rest.t_i = Vec3::UnitX();
     rest.q_rel0 = Quat::Identity();
     rest.l_i = s_0 * r_i / (r_i + r_j);
     rest.l_j = s_0 * r_j / (r_i + r_j);

@@ -7,9 +7,9 @@
 // s = |x_j - x_i|, n = (x_j - x_i)/s, s_t = P(n)(A_j - A_i) with the body-fixed attachment
 // vectors A_i = l_i R_i a_i, A_j = l_j R_j a_j; v is the vector part of the deviation rotation
 // Delta = q_j q_rel0^* q_i^* (|v| = sin(phi/2), so 2 k |v|^2 = 1/2 k phi^2 for small phi) and t the
-// bond axis carried by sphere i. v.t is the same whether t is carried by i or by j, so U is
-// symmetric in i and j. Forces and torques are the exact negative gradients of U, which makes
-// them conserve linear and angular momentum and objective (docs/bond_model.md).
+// bond axis carried by sphere i (its attachment direction). v.t is the same whether t is carried by
+// i or by j, so U is symmetric in i and j. Forces and torques are the exact negative gradients of
+// U, which makes them conserve linear and angular momentum and objective (docs/bond_model.md).
 //
 // Damping acts on the velocities of the centre-line contact point (shear), the normal velocity,
 // and the relative angular velocity (bending, twist): it vanishes for any rigid motion, always
@@ -22,9 +22,9 @@ namespace fiberdem {
 
 /// Rest state of a bond, fixed at creation (body frames of the two spheres).
 struct BondRest {
-    Vec3 a_i;     ///< unit attachment direction in i's body frame (towards j at rest)
+    Vec3 a_i;     ///< unit attachment direction in i's body frame (towards j at rest); also the
+                  ///< bond axis t that twist is measured about
     Vec3 a_j;     ///< unit attachment direction in j's body frame (towards i at rest)
-    Vec3 t_i;     ///< unit bond axis in i's body frame, for twist
     Quat q_rel0;  ///< body_i_from_body_j at rest: q_i^* q_j
     double l_i;   ///< lever of i: s_0 r_i / (r_i + r_j) [m]
     double l_j;   ///< lever of j: s_0 r_j / (r_i + r_j) [m]
@@ -54,13 +54,14 @@ struct BondResult {
 };
 
 /// Evaluates one bond. No loops, indices, allocation, I/O or exceptions. Bending and Damping
-/// are chosen once at assembly (bending = off is the seed's plain two-force model).
-template <bool Bending, bool Damping>
+/// are chosen once at assembly (bending = off is the seed's plain two-force model); Observe
+/// adds the output-only quantities (strain, shear force, moments), which the time loop skips.
+template <bool Bending, bool Damping, bool Observe = true>
 inline BondResult evaluate(const BondCoefficients& c, const BondRest& rest, const BondEnds& e) {
     BondResult out;
     const Vec3 d = e.x_j - e.x_i;
     const double s = d.norm();
-    out.strain = (s - c.s_0) / c.s_0;
+    if constexpr (Observe) out.strain = (s - c.s_0) / c.s_0;
     if (s > c.s_max) {
         out.broken = true;
         return out;
@@ -74,7 +75,8 @@ inline BondResult evaluate(const BondCoefficients& c, const BondRest& rest, cons
     // Shear spring on the mismatch of the two material contact points, s_t = P(n)(A_j - A_i).
     // U_t = 1/2 k_t (|w|^2 - (n.w)^2) with w = A_j - A_i; its gradient w.r.t. x_j is
     // -k_t (n.w)/s s_t, which is the seed's -k_t s_t up to the factor -(n.w)/s = s_0/s + O(s_t^2).
-    const Vec3 A_i = rest.l_i * (e.q_i * rest.a_i);
+    const Vec3 t = e.q_i * rest.a_i;  // the bond axis carried by i, towards j at rest
+    const Vec3 A_i = rest.l_i * t;
     const Vec3 A_j = rest.l_j * (e.q_j * rest.a_j);
     const Vec3 w = A_j - A_i;
     const double n_w = n.dot(w);
@@ -90,7 +92,6 @@ inline BondResult evaluate(const BondCoefficients& c, const BondRest& rest, cons
         const Quat delta = e.q_j * rest.q_rel0.conjugate() * e.q_i.conjugate();
         const double w_d = delta.w();
         const Vec3 v = delta.vec();
-        const Vec3 t = e.q_i * rest.t_i;
         const double v_t = v.dot(t);
         // U_rot = 2 k_b (|v|^2 - (v.t)^2) + 2 k_tw (v.t)^2 and g = dU_rot/dv.
         const Vec3 g = 4.0 * c.k_b * (v - v_t * t) + 4.0 * c.k_tw * v_t * t;
@@ -103,8 +104,10 @@ inline BondResult evaluate(const BondCoefficients& c, const BondRest& rest, cons
             0.5 * (w_d * g - v_x_g) - 4.0 * (c.k_tw - c.k_b) * v_t * t.cross(v);
         out.torque_on_i += torque_rot_i;
         out.torque_on_j += torque_rot_j;
-        out.twist_moment = torque_rot_j.dot(t);
-        out.bending_moment = (torque_rot_j - out.twist_moment * t).norm();
+        if constexpr (Observe) {
+            out.twist_moment = torque_rot_j.dot(t);
+            out.bending_moment = (torque_rot_j - out.twist_moment * t).norm();
+        }
     }
 
     if constexpr (Damping) {
@@ -136,7 +139,7 @@ inline BondResult evaluate(const BondCoefficients& c, const BondRest& rest, cons
     force_on_j += F_n * n;
     out.force_on_j = force_on_j;
     out.normal_force = F_n;
-    out.shear_force = (force_on_j - force_on_j.dot(n) * n).norm();
+    if constexpr (Observe) out.shear_force = (force_on_j - force_on_j.dot(n) * n).norm();
     return out;
 }
 

@@ -2,8 +2,19 @@
 
 namespace fiberdem {
 
+void VelocityVerlet::cache_inverse_masses(const Particles& p) {
+    if (inv_mass_.size() == p.size()) return;
+    inv_mass_.resize(p.size());
+    inv_inertia_.resize(p.size());
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        inv_mass_[i] = 1.0 / p.mass[i];
+        inv_inertia_[i] = 1.0 / p.inertia[i];
+    }
+}
+
 void VelocityVerlet::kick_drift(Particles& p, const ForceTorque& ft, double dt) {
     const std::size_t n = p.size();
+    cache_inverse_masses(p);
     v_half_.resize(n);
     omega_half_.resize(n);
     const double h = 0.5 * dt;
@@ -12,8 +23,8 @@ void VelocityVerlet::kick_drift(Particles& p, const ForceTorque& ft, double dt) 
             v_half_[i] = omega_half_[i] = Vec3::Zero();
             continue;
         }
-        const Vec3 a = ft.force[i] / p.mass[i];
-        const Vec3 alpha = ft.torque[i] / p.inertia[i];
+        const Vec3 a = inv_mass_[i] * ft.force[i];
+        const Vec3 alpha = inv_inertia_[i] * ft.torque[i];
         v_half_[i] = p.velocity[i] + h * a;
         omega_half_[i] = p.angular_velocity[i] + h * alpha;
         p.position[i] += dt * v_half_[i];
@@ -33,8 +44,8 @@ double VelocityVerlet::kick(Particles& p, const ForceTorque& ft, double dt) {
             p.velocity[i] = p.angular_velocity[i] = Vec3::Zero();
             continue;
         }
-        p.velocity[i] = v_half_[i] + (h / p.mass[i]) * ft.force[i];
-        p.angular_velocity[i] = omega_half_[i] + (h / p.inertia[i]) * ft.torque[i];
+        p.velocity[i] = v_half_[i] + (h * inv_mass_[i]) * ft.force[i];
+        p.angular_velocity[i] = omega_half_[i] + (h * inv_inertia_[i]) * ft.torque[i];
         e_kin += 0.5 * (p.mass[i] * p.velocity[i].squaredNorm() +
                         p.inertia[i] * p.angular_velocity[i].squaredNorm());
     }

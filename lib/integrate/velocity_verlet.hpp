@@ -19,6 +19,11 @@ class VelocityVerlet {
     double kick(Particles& p, const ForceTorque& ft, double dt);
 
   private:
+    /// 1/m and 1/I, cached on first use: masses are constant during a run.
+    void cache_inverse_masses(const Particles& p);
+
+    std::vector<double> inv_mass_;
+    std::vector<double> inv_inertia_;
     std::vector<Vec3> v_half_;
     std::vector<Vec3> omega_half_;
 };
