@@ -176,10 +176,11 @@ void write_grid(const std::filesystem::path& path, vtkUnstructuredGrid* grid) {
     // the request) repeats the writer's error; it is dropped rather than printed.
     vtkNew<vtkCallbackCommand> ignore_error;
     writer->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, ignore_error);
-    writer->SetDataModeToAppended();
-    // Base64 rather than raw: meshio 5.0 (tests/python) misplaces arrays of raw appended files
-    // when a remapped offset coincides with a later array's offset; VTK reads both alike.
-    writer->EncodeAppendedDataOn();
+    // Inline binary (base64, compressed), not appended: VTK 9.2's XML reader (ParaView 5.11 on
+    // Debian 12) cannot read appended data with the expat of current Debian 12 point releases
+    // (2.5.0-1+deb12u2 and later, which parse ahead of the appended section), and meshio 5.0
+    // misreads raw appended files. Inline binary reads everywhere.
+    writer->SetDataModeToBinary();
     writer->SetCompressorTypeToZLib();
     writer->SetHeaderTypeToUInt64();
     const int ok = writer->Write();

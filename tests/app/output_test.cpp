@@ -337,17 +337,17 @@ TEST_CASE("vtu writer: walls file has the triangles and their wall ids") {
                 [&](std::size_t k, int) { return walls.wall_id[k]; });
 }
 
-TEST_CASE("vtu writer: files are binary, appended, base64 and zlib-compressed, 64-bit headers") {
+TEST_CASE("vtu writer: files are inline binary, base64 and zlib-compressed, 64-bit headers") {
     const fs::path dir = fresh_dir("format");
     const FiveSpheres s;
     write_particles_vtu(dir / "particles.vtu", s.particles, s.ft);
     const std::string text = read_text(dir / "particles.vtu");
     CHECK(text.find("compressor=\"vtkZLibDataCompressor\"") != std::string::npos);
     CHECK(text.find("header_type=\"UInt64\"") != std::string::npos);
-    CHECK(text.find("<AppendedData encoding=\"base64\">") != std::string::npos);
-    CHECK(text.find("format=\"appended\"") != std::string::npos);
+    CHECK(text.find("format=\"binary\"") != std::string::npos);
+    CHECK(text.find("AppendedData") == std::string::npos);
+    CHECK(text.find("format=\"appended\"") == std::string::npos);
     CHECK(text.find("format=\"ascii\"") == std::string::npos);
-    CHECK(text.find("format=\"binary\"") == std::string::npos);
 }
 
 TEST_CASE("vtu writer: a file that cannot be written throws an error naming its path") {
