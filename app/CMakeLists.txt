@@ -8,15 +8,32 @@ find_package(nlohmann_json 3 CONFIG REQUIRED)
 add_library(fiberdem_app STATIC
   scene.cpp
   build_model.cpp
+  fiber_source.cpp
   run.cpp
   cli.cpp
   output/vtu_writer.cpp
   output/pvd_collection.cpp
   output/series_writer.cpp
   output/energy_csv.cpp
+  verify/verify.cpp
+  verify/verify_case.cpp
+  verify/cases.cpp
+  verify/small_systems.cpp
+  verify/linearised.cpp
+  verify/pair_cases.cpp
+  verify/chain_case.cpp
+  verify/modal_cases.cpp
+  verify/cantilever_cases.cpp
+  verify/hertz_case.cpp
+  verify/critical_step_study.cpp
+  verify/stability_study.cpp
+  verify/report.cpp
 )
 target_include_directories(fiberdem_app PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(fiberdem_app PUBLIC FIBERDEM_VERSION="${PROJECT_VERSION}")
+# `fiberdem verify` draws its work-precision plot with this script (/usr/bin/python3, matplotlib).
+set_property(SOURCE verify/report.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+  FIBERDEM_VERIFY_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/verify/plot_work_precision.py")
 target_link_libraries(fiberdem_app
   PUBLIC fiberdem_lib fiberdem_geometry
   PRIVATE ${VTK_LIBRARIES} CLI11::CLI11 tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json

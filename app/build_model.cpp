@@ -1,12 +1,16 @@
 #include "app/build_model.hpp"
 
 #include <cmath>
+#include <limits>
+#include <optional>
 #include <sstream>
 
-#include "geometry/curve_file.hpp"
+#include "app/fiber_source.hpp"
 #include "geometry/overlap.hpp"
+#include "geometry/triangle_mesh.hpp"
 #include "lib/bond/bond_creation.hpp"
 #include "lib/bond/bond_term.hpp"
+#include "lib/contact/sphere_contact_term.hpp"
 #include "lib/force/gravity.hpp"
 #include "lib/force/viscous_damping.hpp"
 
@@ -18,9 +22,9 @@ std::string where(const Scene& scene, const FiberSpec& f) {
     return scene.file.string() + ": " + f.key;
 }
 
-// Adds one discretised chain as spheres; returns its record.
+// Adds one discretised chain as spheres of the group's radius and material; returns its record.
 FiberRecord add_chain(Model& m, const geometry::SphereChain& chain, const FiberSpec& spec,
-                      const MaterialSpec& mat, int fiber_id) {
+                      const FiberGroupSpec& group, const MaterialSpec& mat, int fiber_id) {
     FiberRecord rec;
     rec.first = m.particles.size();
     rec.count = chain.centres.size();
@@ -28,7 +32,7 @@ FiberRecord add_chain(Model& m, const geometry::SphereChain& chain, const FiberS
     rec.spacing = chain.spacing;
     for (std::size_t k = 0; k < chain.centres.size(); ++k) {
         const std::size_t i =
-            m.particles.add(chain.centres[k], spec.radius, mat.density, fiber_id, spec.material);
+            m.particles.add(chain.centres[k], group.radius, mat.density, fiber_id, group.material);
         m.particles.orientation[i] = chain.frames[k];
         m.particles.velocity[i] =
             spec.velocity + (chain.velocities.empty() ? Vec3::Zero() : chain.velocities[k]);
@@ -53,43 +57,67 @@ Model build_model(const Scene& scene) {
         m.contact_materials.push_back(mat.contact);
     }
 
+    // Mesh walls first: random copies keep off them.
+    for (const WallSpec& w : scene.walls) {
+        if (w.type != WallSpec::Type::mesh) continue;
+        TriangleMesh mesh;
+        try {
+            mesh = geometry::read_triangle_mesh(w.file, w.groups);
+        } catch (const geometry::GeometryError& e) {
+            throw SceneError(scene.file.string() + ": " + w.key + ": " + e.what());
+        }
+        geometry::apply(w.placement, mesh);
+        if (w.flip_normals) geometry::flip_normals(mesh);
+        m.mesh_walls.push_back(std::move(mesh));
+        m.mesh_wall_material.push_back(w.material);
+    }
+
     for (std::size_t s = 0; s < scene.fibers.size(); ++s) {
         const FiberSpec& spec = scene.fibers[s];
-        const MaterialSpec& mat = scene.materials[spec.material];
-        if (mat.fiber.D_n > 0.0 || mat.fiber.D_t > 0.0) m.damping = true;
-        std::vector<geometry::Centreline> curves;
+        // Curve file or gmsh file, by extension (app/fiber_source.hpp).
+        std::vector<SourceFiber> fibers;
         try {
-            curves = geometry::read_curve_file(spec.file);
+            fibers = read_fiber_source(spec);
         } catch (const geometry::GeometryError& e) {
             throw SceneError(where(scene, spec) + ": " + e.what());
         }
-        for (const geometry::Centreline& curve : curves) {
-            geometry::SphereChain chain;
-            try {
-                chain = geometry::discretise(curve, spec.spacing, spec.fit);
-            } catch (const geometry::GeometryError& e) {
-                throw SceneError(where(scene, spec) + ": " + e.what());
-            }
-            const int fiber_id = static_cast<int>(m.fibers.size());
-            FiberRecord rec = add_chain(m, chain, spec, mat, fiber_id);
-            rec.source = static_cast<int>(s);
-            rec.label = curve.label;
+        for (const SourceFiber& f : fibers) {
+            const FiberGroupSpec group = group_properties(spec, f.group);
+            const FiberMaterial& fm = scene.materials[std::size_t(group.material)].fiber;
+            if (fm.D_n > 0.0 || fm.D_t > 0.0) m.damping = true;
+            const geometry::SphereChain& chain = f.chain;
             std::ostringstream note;
             note.precision(6);
-            if (chain.dropped_length > 0.0 && spec.fit == geometry::Fit::spacing)
-                note << curve.label << ": " << rec.count << " spheres; the last "
+            if (chain.dropped_length > 0.0 && group.fit == geometry::Fit::spacing)
+                note << f.label << ": " << chain.centres.size() << " spheres; the last "
                      << chain.dropped_length << " m of the curve (shorter than one spacing) "
                      << "is not covered";
-            if (spec.fit == geometry::Fit::length)
-                note << curve.label << ": " << rec.count << " spheres; spacing adjusted to "
+            if (group.fit == geometry::Fit::length)
+                note << f.label << ": " << chain.centres.size() << " spheres; spacing adjusted to "
                      << chain.spacing << " m to span the curve";
             if (!note.str().empty()) m.notes.push_back(note.str());
+        }
+        const std::vector<geometry::RigidTransform> copies =
+            copy_transforms(scene, spec, fibers, m.particles, m.mesh_walls, m.notes);
 
-            const FiberBondSpec bond_spec{rec.first, rec.count, rec.closed, spec.max_distance_bond,
-                                          spec.keep_original_shape};
-            if (auto err = create_fiber_bonds(m.particles, m.fiber_materials, bond_spec, m.bonds))
-                throw SceneError(where(scene, spec) + ": " + curve.label + ": " + *err);
-            m.fibers.push_back(rec);
+        for (std::size_t c = 0; c < copies.size(); ++c) {
+            for (const SourceFiber& f : fibers) {
+                const FiberGroupSpec group = group_properties(spec, f.group);
+                const MaterialSpec& mat = scene.materials[std::size_t(group.material)];
+                geometry::SphereChain chain = f.chain;
+                if (spec.copies.kind != CopiesSpec::Kind::none) geometry::apply(copies[c], chain);
+                const int fiber_id = static_cast<int>(m.fibers.size());
+                FiberRecord rec = add_chain(m, chain, spec, group, mat, fiber_id);
+                rec.source = static_cast<int>(s);
+                rec.label = f.label;
+                if (copies.size() > 1) rec.label += " (copy " + std::to_string(c + 1) + ")";
+                const FiberBondSpec bond_spec{rec.first, rec.count, rec.closed,
+                                              group.max_distance_bond, group.keep_original_shape};
+                if (auto err =
+                        create_fiber_bonds(m.particles, m.fiber_materials, bond_spec, m.bonds))
+                    throw SceneError(where(scene, spec) + ": " + rec.label + ": " + *err);
+                m.fibers.push_back(rec);
+            }
         }
     }
     if (m.particles.size() == 0)
@@ -108,6 +136,15 @@ Model build_model(const Scene& scene) {
                                          m.particles.fiber_id, index_in_fiber, 1e-9, ring_ends)) {
         std::ostringstream msg;
         msg.precision(6);
+        if (m.particles.fiber_id[o->a] == m.particles.fiber_id[o->b]) {
+            msg << scene.file.string() << ": fiber '" << m.fibers[m.particles.fiber_id[o->a]].label
+                << "' touches itself: its spheres " << index_in_fiber[o->a] << " and "
+                << index_in_fiber[o->b] << " (not neighbours) are " << o->distance
+                << " m apart, less than the sum of their radii " << o->contact_distance
+                << " m (the curve comes back within one sphere diameter of itself: reduce the "
+                   "radius or change the curve)";
+            throw SceneError(msg.str());
+        }
         msg << scene.file.string() << ": inserted spheres overlap: sphere " << index_in_fiber[o->a]
             << " of fiber '" << m.fibers[m.particles.fiber_id[o->a]].label << "' and sphere "
             << index_in_fiber[o->b] << " of fiber '" << m.fibers[m.particles.fiber_id[o->b]].label
@@ -116,9 +153,85 @@ Model build_model(const Scene& scene) {
         throw SceneError(msg.str());
     }
 
-    for (const WallSpec& w : scene.walls)
-        m.walls.push_back(PlaneWall{w.point, w.normal, m.contact_materials[w.material]});
+    for (const WallSpec& w : scene.walls) {
+        const WallMotion motion{w.velocity, w.angular_velocity,
+                                w.rotation_centre.value_or(w.point)};
+        if (w.type == WallSpec::Type::plane)
+            m.walls.push_back(
+                PlaneWall{w.point, w.normal, m.contact_materials[w.material], motion});
+        if (w.type == WallSpec::Type::rectangle)
+            m.walls.push_back(rectangle_wall(w.point, w.normal, w.axis, w.half_u, w.half_v,
+                                             m.contact_materials[w.material], motion));
+    }
     return m;
+}
+
+namespace {
+
+// Centre of the bounding box of a mesh [m].
+Vec3 mesh_centre(const TriangleMesh& mesh) {
+    Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+    for (const Vec3& v : mesh.vertices) {
+        lo = lo.cwiseMin(v);
+        hi = hi.cwiseMax(v);
+    }
+    return 0.5 * (lo + hi);
+}
+
+}  // namespace
+
+std::vector<MeshWall> mesh_walls(const Scene& scene, const Model& model) {
+    std::vector<MeshWall> walls;
+    for (const WallSpec& w : scene.walls) {
+        if (w.type != WallSpec::Type::mesh) continue;
+        const std::size_t k = walls.size();
+        const TriangleMesh& mesh = model.mesh_walls[k];
+        const WallMotion motion{w.velocity, w.angular_velocity,
+                                w.rotation_centre.value_or(mesh_centre(mesh))};
+        walls.push_back(
+            MeshWall{mesh, model.contact_materials[model.mesh_wall_material[k]], motion});
+    }
+    return walls;
+}
+
+std::optional<std::string> sphere_contacts_needed(const Scene& scene, const Model& model) {
+    switch (scene.contacts.sphere_sphere) {
+        case ContactsSpec::Mode::on:
+            return "contacts.sphere_sphere = on";
+        case ContactsSpec::Mode::off:
+            return std::nullopt;
+        case ContactsSpec::Mode::automatic:
+            break;
+    }
+    if (model.fibers.size() >= 2) return std::to_string(model.fibers.size()) + " fibers";
+    if (model.fibers.empty()) return std::nullopt;
+    const FiberRecord& f = model.fibers.front();
+    const bool walls = !scene.walls.empty();
+    // Two spheres are bonded neighbours; they meet as a contact pair only once the bond broke,
+    // and only a wall can bring them back together.
+    if (f.count <= 2)
+        return walls ? std::optional<std::string>("a 2-sphere fiber with walls") : std::nullopt;
+    if (walls) return "one fiber and walls (a wall can fold a fiber onto itself)";
+    if (f.closed) return "one fiber, a ring";
+    // Straight: every centre on the line through the first and last within 1e-9 of its length.
+    const Particles& p = model.particles;
+    const Vec3 a = p.position[f.first], b = p.position[f.first + f.count - 1];
+    const double L = (b - a).norm();
+    const Vec3 t = (b - a) / L;
+    for (std::size_t k = f.first; k < f.first + f.count; ++k) {
+        const Vec3 d = p.position[k] - a;
+        if ((d - d.dot(t) * t).norm() > 1e-9 * L) return "one curved fiber (it can touch itself)";
+    }
+    // Moving rigidly: every free sphere with the same initial velocity (a clamped sphere is at
+    // rest; a clamped straight fiber under uniform gravity bends in one plane, without folding).
+    std::optional<Vec3> v;
+    for (std::size_t k = f.first; k < f.first + f.count; ++k) {
+        if (p.fixed[k]) continue;
+        if (!v) v = p.velocity[k];
+        if ((p.velocity[k] - *v).norm() > 1e-12 * std::max(v->norm(), 1e-300))
+            return "one fiber with non-uniform initial velocities (it can fold)";
+    }
+    return std::nullopt;
 }
 
 std::vector<std::unique_ptr<ForceTerm>> assemble_terms(const Scene& scene, Model& model) {
@@ -129,17 +242,42 @@ std::vector<std::unique_ptr<ForceTerm>> assemble_terms(const Scene& scene, Model
         terms.push_back(std::make_unique<GravityTerm>(scene.simulation.gravity));
     if (scene.simulation.viscous_damping > 0.0)
         terms.push_back(std::make_unique<ViscousDampingTerm>(scene.simulation.viscous_damping));
-    if (!model.walls.empty()) {
-        // Expected impact speed: the fastest initial speed plus a free fall across the scene.
-        const Box box = bounding_box(model.particles);
-        double v0 = 0.0;
-        for (const Vec3& v : model.particles.velocity) v0 = std::max(v0, v.norm());
-        const double fall = (box.hi - box.lo).norm();
-        const double v_impact =
-            std::max(v0 + std::sqrt(2.0 * scene.simulation.gravity.norm() * fall), 1e-3);
+    // Expected impact speed: the fastest initial speed plus a free fall across the scene (the
+    // spheres and the mesh walls) plus the fastest wall.
+    Box box = bounding_box(model.particles);
+    for (const TriangleMesh& mesh : model.mesh_walls)
+        for (const Vec3& x : mesh.vertices) {
+            box.lo = box.lo.cwiseMin(x);
+            box.hi = box.hi.cwiseMax(x);
+        }
+    double v0 = 0.0;
+    for (const Vec3& v : model.particles.velocity) v0 = std::max(v0, v.norm());
+    const double extent = (box.hi - box.lo).norm();
+    double v_wall = 0.0;
+    for (const WallSpec& w : scene.walls)
+        v_wall = std::max(v_wall, w.velocity.norm() + w.angular_velocity.norm() * extent);
+    const double v_impact =
+        std::max(v0 + std::sqrt(2.0 * scene.simulation.gravity.norm() * extent) + v_wall, 1e-3);
+
+    if (const auto why = sphere_contacts_needed(scene, model)) {
+        double r_max = 0.0;
+        for (const double r : model.particles.radius) r_max = std::max(r_max, r);
+        const double skin = scene.contacts.skin.value_or(0.5 * r_max);
+        // Two spheres can meet at twice the fastest speed.
+        terms.push_back(std::make_unique<SphereContactTerm>(model.contact_materials, &model.bonds,
+                                                            skin, v_impact + v0));
+        model.notes.push_back("sphere-sphere contacts built: " + *why);
+    } else {
+        model.notes.push_back(
+            "sphere-sphere contacts not built: no two unbonded spheres can meet (one straight "
+            "fiber moving rigidly, no walls; or [contacts] sphere_sphere = off)");
+    }
+    if (!model.walls.empty())
         terms.push_back(
             std::make_unique<PlaneWallTerm>(model.walls, model.contact_materials, v_impact));
-    }
+    if (!model.mesh_walls.empty())
+        terms.push_back(std::make_unique<MeshWallTerm>(mesh_walls(scene, model),
+                                                       model.contact_materials, v_impact));
     return terms;
 }
 

@@ -9,7 +9,9 @@
 #include "app/scene.hpp"
 #include "lib/force/force_term.hpp"
 #include "lib/state/bonds.hpp"
+#include "lib/wall/mesh_wall.hpp"
 #include "lib/wall/plane_wall.hpp"
+#include "lib/wall/triangle_mesh.hpp"
 
 namespace fiberdem::app {
 
@@ -27,6 +29,10 @@ struct Model {
     Bonds bonds;
     std::vector<FiberRecord> fibers;
     std::vector<PlaneWall> walls;
+    /// Triangle-mesh walls (the [[walls]] of type "mesh", in scene order), placed, with
+    /// normals into the domain (lib/wall/triangle_mesh.hpp); the material index of each.
+    std::vector<TriangleMesh> mesh_walls;
+    std::vector<int> mesh_wall_material;
     std::vector<FiberMaterial> fiber_materials;      ///< by material index
     std::vector<ContactMaterial> contact_materials;  ///< by material index
     std::vector<std::string> notes;                  ///< what discretisation adjusted or dropped
@@ -38,8 +44,21 @@ struct Model {
 Model build_model(const Scene& scene);
 
 /// The force terms of the scene, each only when needed: bonds when there are any, gravity when
-/// g != 0, plane walls when there are any. The terms reference model.bonds.
+/// g != 0, sphere–sphere contacts when two unbonded spheres can meet (sphere_contacts_needed),
+/// plane and rectangle walls, mesh walls when there are any. The terms reference model.bonds.
+/// Adds a note saying whether sphere–sphere contacts were built and why.
 std::vector<std::unique_ptr<ForceTerm>> assemble_terms(const Scene& scene, Model& model);
+
+/// Why the scene needs the sphere–sphere contact term, or nothing when no two unbonded spheres
+/// can ever meet. With [contacts] sphere_sphere = "auto" (the default) it is needed when there
+/// are two or more fibers; or one fiber of 2 spheres and walls (its bond can break and a wall
+/// bring the two back together); or one fiber of 3 or more spheres with walls, or closed, or
+/// curved, or with initial velocities that are not all equal (it can fold onto itself). A single
+/// straight fiber translating rigidly in free space (uniform gravity, clamped or not) needs none.
+std::optional<std::string> sphere_contacts_needed(const Scene& scene, const Model& model);
+
+/// The mesh walls of the scene with their materials and motions, in scene order.
+std::vector<MeshWall> mesh_walls(const Scene& scene, const Model& model);
 
 /// Bounding box of the sphere surfaces [m].
 struct Box {

@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "app/run.hpp"
+#include "app/verify/verify.hpp"
 
 namespace fiberdem::app {
 
@@ -30,6 +31,20 @@ int main_cli(int argc, char** argv) {
         ->check(CLI::PositiveNumber);
     run_cmd->add_flag("--quiet,-q", quiet, "no progress line");
 
+    VerifyOptions verify;
+    std::string verify_out;
+    CLI::App* verify_cmd = cli.add_subcommand(
+        "verify",
+        "error against run time of the verification cases, the critical time step "
+        "against the largest stable one, and the stability map (DESIGN.md 5, 7)");
+    verify_cmd->add_flag("--quick", verify.quick, "short ladders (under a minute)");
+    verify_cmd->add_option("--out,-o", verify_out, "output directory (default: out/verify)");
+    verify_cmd->add_option("--case", verify.only,
+                           "run only the studies whose name contains this text");
+    verify_cmd->add_flag("--stability", verify.stability,
+                         "the stability study over Y, radius, damping, mass ratio and spacing "
+                         "(with --quick: its corners)");
+
     try {
         cli.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -45,6 +60,15 @@ int main_cli(int argc, char** argv) {
         run.progress = !quiet;
         try {
             return static_cast<int>(run_scene(run));
+        } catch (const std::exception& e) {
+            std::cerr << "error: " << e.what() << "\n";
+            return static_cast<int>(RunStatus::failed);
+        }
+    }
+    if (*verify_cmd) {
+        if (!verify_out.empty()) verify.out = verify_out;
+        try {
+            return run_verify(verify);
         } catch (const std::exception& e) {
             std::cerr << "error: " << e.what() << "\n";
             return static_cast<int>(RunStatus::failed);

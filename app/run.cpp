@@ -15,6 +15,7 @@
 #include "app/output/series_writer.hpp"
 #include "app/output/wall_mesh.hpp"
 #include "lib/bond/bond_term.hpp"
+#include "lib/contact/sphere_contact_term.hpp"
 #include "lib/simulation.hpp"
 
 namespace fiberdem::app {
@@ -41,12 +42,15 @@ WallMesh plane_patches(const std::vector<PlaneWall>& walls, const Box& box) {
     const double half = std::max(0.75 * (box.hi - box.lo).norm(), 1e-6);
     for (std::size_t w = 0; w < walls.size(); ++w) {
         const Vec3& n = walls[w].normal;
-        const Vec3 c = centre - (centre - walls[w].point).dot(n) * n;
-        const Vec3 u = n.unitOrthogonal();
+        // A rectangle as itself (at t = 0), an infinite plane as a patch around the spheres.
+        const bool rect = walls[w].bounded();
+        const Vec3 c = rect ? walls[w].point : Vec3(centre - (centre - walls[w].point).dot(n) * n);
+        const Vec3 u = rect ? walls[w].axis : n.unitOrthogonal();
         const Vec3 v = n.cross(u);
+        const double half_u = rect ? walls[w].half_u : half, half_v = rect ? walls[w].half_v : half;
         const int base = static_cast<int>(mesh.vertices.size());
         for (const auto& [a, b] : {std::pair{-1, -1}, {1, -1}, {1, 1}, {-1, 1}})
-            mesh.vertices.push_back(c + half * (a * u + b * v));
+            mesh.vertices.push_back(c + (a * half_u) * u + (b * half_v) * v);
         mesh.triangles.push_back({base, base + 1, base + 2});
         mesh.triangles.push_back({base, base + 2, base + 3});
         mesh.wall_id.push_back(static_cast<int>(w));
@@ -54,6 +58,60 @@ WallMesh plane_patches(const std::vector<PlaneWall>& walls, const Box& box) {
     }
     return mesh;
 }
+
+// The mesh walls appended to the plane patches, numbered after the planes (wall_id).
+WallMesh wall_surfaces(const Model& model) {
+    WallMesh mesh = plane_patches(model.walls, bounding_box(model.particles));
+    for (std::size_t w = 0; w < model.mesh_walls.size(); ++w) {
+        const TriangleMesh& m = model.mesh_walls[w];
+        const int base = static_cast<int>(mesh.vertices.size());
+        mesh.vertices.insert(mesh.vertices.end(), m.vertices.begin(), m.vertices.end());
+        for (const auto& t : m.triangles) {
+            mesh.triangles.push_back({base + t[0], base + t[1], base + t[2]});
+            mesh.wall_id.push_back(static_cast<int>(model.walls.size() + w));
+        }
+    }
+    return mesh;
+}
+
+// The contact and wall terms of a running simulation, for the CSV columns.
+class ContactObservers {
+  public:
+    explicit ContactObservers(const Simulation& sim) {
+        for (const auto& t : sim.terms()) {
+            if (const auto* c = dynamic_cast<const SphereContactTerm*>(t.get())) spheres_ = c;
+            if (const auto* c = dynamic_cast<const PlaneWallTerm*>(t.get())) planes_ = c;
+            if (const auto* c = dynamic_cast<const MeshWallTerm*>(t.get())) meshes_ = c;
+        }
+    }
+    std::size_t sphere_contacts() const { return spheres_ ? spheres_->contact_count() : 0; }
+    std::size_t wall_contacts() const {
+        std::size_t n = 0;
+        if (planes_)
+            for (const std::size_t c : planes_->wall_contacts()) n += c;
+        if (meshes_)
+            for (std::size_t w = 0; w < meshes_->wall_count(); ++w)
+                n += meshes_->contacts(w).size();
+        return n;
+    }
+    /// Force of the spheres on each wall [N], in the order of [[walls]].
+    std::vector<Vec3> wall_forces(const Scene& scene) const {
+        std::vector<Vec3> f;
+        std::size_t plane = 0, mesh = 0;
+        for (const WallSpec& w : scene.walls) {
+            if (w.type == WallSpec::Type::mesh)
+                f.push_back(meshes_ ? meshes_->wall_forces()[mesh++] : Vec3::Zero());
+            else
+                f.push_back(planes_ ? planes_->wall_forces()[plane++] : Vec3::Zero());
+        }
+        return f;
+    }
+
+  private:
+    const SphereContactTerm* spheres_ = nullptr;
+    const PlaneWallTerm* planes_ = nullptr;
+    const MeshWallTerm* meshes_ = nullptr;
+};
 
 nlohmann::json limits_json(const std::vector<TimeStepLimit>& limits) {
     nlohmann::json a = nlohmann::json::array();
@@ -97,11 +155,43 @@ nlohmann::json scene_json(const Scene& s) {
                                {"fit", f.fit == geometry::Fit::spacing ? "spacing" : "length"},
                                {"fixed_first", f.fixed_first},
                                {"fixed_last", f.fixed_last}});
-    for (const auto& w : s.walls)
-        j["walls"].push_back({{"type", "plane"},
-                              {"point", {w.point.x(), w.point.y(), w.point.z()}},
-                              {"normal", {w.normal.x(), w.normal.y(), w.normal.z()}},
-                              {"material", s.materials[w.material].name}});
+    for (const auto& w : s.walls) {
+        if (w.type == WallSpec::Type::mesh) {
+            j["walls"].push_back({{"type", "mesh"},
+                                  {"file", w.file.string()},
+                                  {"groups", w.groups},
+                                  {"flip_normals", w.flip_normals},
+                                  {"material", s.materials[w.material].name}});
+            continue;
+        }
+        if (w.type == WallSpec::Type::rectangle) {
+            j["walls"].push_back({{"type", "rectangle"},
+                                  {"centre", {w.point.x(), w.point.y(), w.point.z()}},
+                                  {"normal", {w.normal.x(), w.normal.y(), w.normal.z()}},
+                                  {"axis", {w.axis.x(), w.axis.y(), w.axis.z()}},
+                                  {"half_size", {w.half_u, w.half_v}},
+                                  {"material", s.materials[w.material].name}});
+        } else {
+            j["walls"].push_back({{"type", "plane"},
+                                  {"point", {w.point.x(), w.point.y(), w.point.z()}},
+                                  {"normal", {w.normal.x(), w.normal.y(), w.normal.z()}},
+                                  {"material", s.materials[w.material].name}});
+        }
+        if (w.velocity != Vec3::Zero() || w.angular_velocity != Vec3::Zero()) {
+            auto& last = j["walls"].back();
+            last["velocity"] = {w.velocity.x(), w.velocity.y(), w.velocity.z()};
+            last["angular_velocity"] = {w.angular_velocity.x(), w.angular_velocity.y(),
+                                        w.angular_velocity.z()};
+            if (w.rotation_centre)
+                last["rotation_centre"] = {w.rotation_centre->x(), w.rotation_centre->y(),
+                                           w.rotation_centre->z()};
+        }
+    }
+    if (s.contacts.skin) j["contacts"]["skin"] = *s.contacts.skin;
+    j["contacts"]["sphere_sphere"] = s.contacts.sphere_sphere == ContactsSpec::Mode::automatic
+                                         ? "auto"
+                                     : s.contacts.sphere_sphere == ContactsSpec::Mode::on ? "on"
+                                                                                          : "off";
     return j;
 }
 
@@ -132,7 +222,26 @@ void print_pipeline(std::ostream& os, const Scene& scene, const Model& model, co
     const Box box = bounding_box(model.particles);
     os << "scene     " << scene.file.string() << "\n";
     os << "model     " << model.fibers.size() << " fibers, " << model.particles.size()
-       << " spheres, " << model.bonds.size() << " bonds, " << model.walls.size() << " walls\n";
+       << " spheres, " << model.bonds.size() << " bonds, "
+       << model.walls.size() + model.mesh_walls.size() << " walls\n";
+    // Per fiber source: what each [[fibers]] table gave.
+    std::vector<std::size_t> fibers(scene.fibers.size()), spheres(scene.fibers.size()),
+        bonds(scene.fibers.size());
+    for (const FiberRecord& f : model.fibers) {
+        ++fibers[std::size_t(f.source)];
+        spheres[std::size_t(f.source)] += f.count;
+    }
+    for (std::size_t b = 0; b < model.bonds.size(); ++b) {
+        const auto fiber = model.particles.fiber_id[std::size_t(model.bonds.i[b])];
+        ++bonds[std::size_t(model.fibers[std::size_t(fiber)].source)];
+    }
+    for (std::size_t k = 0; k < scene.fibers.size(); ++k)
+        os << "  " << scene.fibers[k].key << " (" << scene.fibers[k].file.filename().string()
+           << "): " << fibers[k] << " fibers, " << spheres[k] << " spheres, " << bonds[k]
+           << " bonds\n";
+    for (std::size_t w = 0; w < model.mesh_walls.size(); ++w)
+        os << "  mesh wall " << w << ": " << model.mesh_walls[w].triangles.size() << " triangles, "
+           << model.mesh_walls[w].vertices.size() << " vertices\n";
     os << "bounds    [" << box.lo.transpose() << "] .. [" << box.hi.transpose() << "] m\n";
     for (const auto& note : model.notes) os << "note      " << note << "\n";
     os << "pipeline\n";
@@ -206,8 +315,7 @@ RunStatus run_scene(const RunOptions& opt) {
     std::error_code ec;
     fs::remove_all(dir, ec);
     SeriesWriter writer(dir);
-    if (!model.walls.empty())
-        writer.write_walls(plane_patches(model.walls, bounding_box(model.particles)));
+    if (!model.walls.empty() || !model.mesh_walls.empty()) writer.write_walls(wall_surfaces(model));
 
     const std::vector<std::string> columns = {"step",
                                               "time",
@@ -223,7 +331,15 @@ RunStatus run_scene(const RunOptions& opt) {
                                               "angular_momentum_y",
                                               "angular_momentum_z",
                                               "intact_bonds"};
-    EnergyCsv csv(dir / "energy.csv", columns);
+    // Contacts and walls (DESIGN.md §6): counts, the walls' work, and each wall's force (the
+    // spheres' force on it, in the order of [[walls]]).
+    std::vector<std::string> all_columns = columns;
+    for (const char* c : {"contacts", "wall_contacts", "wall_work"}) all_columns.push_back(c);
+    for (std::size_t w = 0; w < scene.walls.size(); ++w)
+        for (const char* axis : {"x", "y", "z"})
+            all_columns.push_back("wall_" + std::to_string(w) + "_force_" + axis);
+    const ContactObservers contact_terms(sim);
+    EnergyCsv csv(dir / "energy.csv", all_columns);
 
     nlohmann::json info;
     info["version"] = FIBERDEM_VERSION;
@@ -251,10 +367,26 @@ RunStatus run_scene(const RunOptions& opt) {
                           obs);
         const EnergyBalance& e = sim.energy();
         const Momentum mom = momentum(sim.particles());
-        csv.row({static_cast<double>(sim.steps()), sim.time(), e.kinetic, e.elastic, e.external,
-                 e.dissipated, e.total(), mom.linear.x(), mom.linear.y(), mom.linear.z(),
-                 mom.angular.x(), mom.angular.y(), mom.angular.z(),
-                 static_cast<double>(model.bonds.count_intact())});
+        std::vector<double> row = {static_cast<double>(sim.steps()),
+                                   sim.time(),
+                                   e.kinetic,
+                                   e.elastic,
+                                   e.external,
+                                   e.dissipated,
+                                   e.total(),
+                                   mom.linear.x(),
+                                   mom.linear.y(),
+                                   mom.linear.z(),
+                                   mom.angular.x(),
+                                   mom.angular.y(),
+                                   mom.angular.z(),
+                                   static_cast<double>(model.bonds.count_intact())};
+        row.push_back(static_cast<double>(contact_terms.sphere_contacts()));
+        row.push_back(static_cast<double>(contact_terms.wall_contacts()));
+        row.push_back(e.work);
+        for (const Vec3& f : contact_terms.wall_forces(scene))
+            row.insert(row.end(), {f.x(), f.y(), f.z()});
+        csv.row(row);
         output_seconds += seconds_since(t0);
     };
 

@@ -2,6 +2,8 @@
 // The validated, typed description of a run (DESIGN.md §1), parsed from a TOML scene file.
 // Every unit-bearing value has been checked here; lib/ receives plain values.
 
+#include <array>
+#include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <stdexcept>
@@ -9,6 +11,7 @@
 #include <vector>
 
 #include "geometry/discretise.hpp"
+#include "geometry/placement.hpp"
 #include "lib/bond/bond_coefficients.hpp"
 #include "lib/contact/contact_material.hpp"
 #include "lib/math.hpp"
@@ -37,8 +40,35 @@ struct SimulationSpec {
     double viscous_damping = 0.0;   ///< background drag c [1/s]: F = -c m v, T = -c I omega
 };
 
+/// Fiber properties of one 1D physical group of a gmsh source; the source's values unless the
+/// group's table overrides them.
+struct FiberGroupSpec {
+    std::string name;                  ///< physical group name (or tag); empty = every curve
+    std::string key;                   ///< "fibers[0].groups.thick", for messages
+    int material = 0;                  ///< index into Scene::materials
+    double radius = 0.0;               ///< [m]
+    double spacing = 0.0;              ///< s_0 [m]
+    double max_distance_bond = 0.0;    ///< maxDistanceBond [m]
+    bool keep_original_shape = false;  ///< on: rest shape = inserted shape; off: straight
+    geometry::Fit fit = geometry::Fit::spacing;
+};
+
+/// Copies of a fiber source: on a lattice, or at random positions and orientations.
+struct CopiesSpec {
+    enum class Kind { none, lattice, random };
+    Kind kind = Kind::none;
+    std::array<int, 3> lattice{1, 1, 1};  ///< copies along x, y, z
+    Vec3 step = Vec3::Zero();             ///< lattice step along x, y, z [m]
+    std::size_t count = 0;                ///< random copies
+    std::uint64_t seed = 1;
+    std::size_t max_attempts = 1000;  ///< tries per copy
+    bool allow_fewer = false;         ///< keep the copies placed when not all fit (a note)
+    Vec3 box_lo = Vec3::Zero(), box_hi = Vec3::Zero();  ///< region: a box [m] ...
+    std::filesystem::path mesh;                         ///< ... or inside a closed mesh
+};
+
 struct FiberSpec {
-    std::filesystem::path file;        ///< curve file, resolved against the scene's folder
+    std::filesystem::path file;        ///< curve or gmsh file, resolved against the scene's folder
     std::string key;                   ///< "fibers[2]", for messages
     double radius = 0.0;               ///< [m]
     double spacing = 0.0;              ///< s_0 [m]
@@ -49,13 +79,36 @@ struct FiberSpec {
     int fixed_first = 0;           ///< clamp the first k spheres of every fiber of this source
     int fixed_last = 0;            ///< clamp the last k spheres
     Vec3 velocity = Vec3::Zero();  ///< initial velocity added to every sphere [m/s]
+    /// gmsh file: the groups read, each with its properties (one group with an empty name
+    /// when the scene names none: every curve). Empty for a curve file.
+    std::vector<FiberGroupSpec> groups;
+    geometry::Placement placement;  ///< scale, rotate, translate (in that order)
+    CopiesSpec copies;
 };
 
 struct WallSpec {
-    std::string key;            ///< "walls[0]"
-    Vec3 point = Vec3::Zero();  ///< a point on the plane [m]
-    Vec3 normal{0, 0, 1};       ///< unit normal, pointing into the domain
-    int material = 0;           ///< index into Scene::materials
+    enum class Type { plane, mesh, rectangle };
+    std::string key;  ///< "walls[0]"
+    Type type = Type::plane;
+    Vec3 point = Vec3::Zero();          ///< plane: a point on the plane; rectangle: its centre [m]
+    Vec3 normal{0, 0, 1};               ///< plane, rectangle: unit normal, into the domain
+    int material = 0;                   ///< index into Scene::materials
+    std::filesystem::path file;         ///< mesh: .stl, .msh or .geo, resolved like fibers.file
+    std::vector<std::string> groups;    ///< mesh: 2D physical groups read (empty: all)
+    geometry::Placement placement;      ///< mesh: scale, rotate, translate
+    bool flip_normals = false;          ///< mesh: reverse the normals after orientation
+    Vec3 axis = Vec3::Zero();           ///< rectangle: unit in-plane direction of half_size[0]
+    double half_u = 0.0, half_v = 0.0;  ///< rectangle: half sizes along axis, normal x axis [m]
+    Vec3 velocity = Vec3::Zero();       ///< prescribed velocity [m/s]
+    Vec3 angular_velocity = Vec3::Zero();  ///< prescribed angular velocity [rad/s]
+    std::optional<Vec3> rotation_centre;   ///< [m]; default: point/centre, a mesh's box centre
+};
+
+/// The [contacts] table: sphere–sphere contacts and the neighbour search.
+struct ContactsSpec {
+    enum class Mode { automatic, on, off };
+    Mode sphere_sphere = Mode::automatic;  ///< build the sphere–sphere term (auto: when needed)
+    std::optional<double> skin;            ///< Verlet skin [m]; default: 0.5 x largest radius
 };
 
 struct Scene {
@@ -64,6 +117,7 @@ struct Scene {
     std::vector<MaterialSpec> materials;
     std::vector<FiberSpec> fibers;
     std::vector<WallSpec> walls;
+    ContactsSpec contacts;
 };
 
 /// Parses and validates a scene file. Throws SceneError on any problem (unknown key with the

@@ -7,6 +7,13 @@ add_library(fiberdem_geometry STATIC
   curve_file.cpp
   discretise.cpp
   overlap.cpp
+  parametric_curve.cpp
+  curve_chain.cpp
+  gmsh_session.cpp
+  gmsh_source.cpp
+  mesh_query.cpp
+  triangle_mesh.cpp
+  placement.cpp
 )
 target_include_directories(fiberdem_geometry PUBLIC ${PROJECT_SOURCE_DIR} ${GMSH_INCLUDE_DIR})
 target_link_libraries(fiberdem_geometry PUBLIC Eigen3::Eigen ${GMSH_LIBRARY} PRIVATE fiberdem_warnings)

@@ -6,7 +6,14 @@ add_library(fiberdem_lib STATIC
   bond/bond_term.cpp
   bond/bond_time_step.cpp
   contact/hertz_mindlin.cpp
+  contact/hertz_restitution.cpp
+  contact/hertz_time_step.cpp
+  contact/neighbor_list.cpp
+  contact/sphere_contact_term.cpp
   wall/plane_wall.cpp
+  wall/mesh_topology.cpp
+  wall/triangle_grid.cpp
+  wall/mesh_wall.cpp
   force/gravity.cpp
   force/viscous_damping.cpp
   integrate/velocity_verlet.cpp

@@ -25,6 +25,7 @@ Simulation::Simulation(Particles& p, std::vector<std::unique_ptr<ForceTerm>> ter
     energy_.elastic = e.potential;
     energy_.external = e.external;
     dissipation_power_ = e.dissipation;
+    work_power_ = e.work;
     initial_total_ = energy_.total();
     initial_internal_ = energy_.kinetic + energy_.elastic;
     initial_external_ = energy_.external;
@@ -49,6 +50,8 @@ void Simulation::step() {
     // Trapezoidal rule on the dissipation power keeps the balance second order.
     energy_.dissipated += 0.5 * dt_ * (dissipation_power_ + e.dissipation);
     dissipation_power_ = e.dissipation;
+    energy_.work += 0.5 * dt_ * (work_power_ + e.work);
+    work_power_ = e.work;
     check();
 }
 
@@ -59,10 +62,12 @@ void Simulation::check() {
         divergence_ = "the state became non-finite (NaN or inf)";
         return;
     }
-    // Kinetic + elastic energy can only come from the initial state and the work of the external
-    // field; energy created beyond that budget means the integration is unstable.
+    // Kinetic + elastic energy can only come from the initial state, the work of the external
+    // field and that of moving walls; energy created beyond that budget means the integration
+    // is unstable.
     max_external_work_ = std::max(max_external_work_, initial_external_ - energy_.external);
-    const double budget = initial_internal_ + max_external_work_ + energy_floor_;
+    max_wall_work_ = std::max(max_wall_work_, std::abs(energy_.work));
+    const double budget = initial_internal_ + max_external_work_ + max_wall_work_ + energy_floor_;
     const double created = energy_.total() - initial_total_;
     if (created > budget) {
         std::ostringstream m;

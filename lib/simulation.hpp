@@ -17,8 +17,9 @@ struct EnergyBalance {
     double elastic = 0.0;     ///< stored in bonds and contacts [J]
     double external = 0.0;    ///< gravitational potential [J]
     double dissipated = 0.0;  ///< integrated dissipation since t = 0 [J]
-    /// Conserved to O(dt^2): kinetic + elastic + external + dissipated.
-    double total() const { return kinetic + elastic + external + dissipated; }
+    double work = 0.0;        ///< work done on the spheres by moving walls since t = 0 [J]
+    /// Conserved to O(dt^2): kinetic + elastic + external + dissipated - work.
+    double total() const { return kinetic + elastic + external + dissipated - work; }
 };
 
 struct Momentum {
@@ -66,6 +67,8 @@ class Simulation {
     std::size_t steps_ = 0;
     EnergyBalance energy_;
     double dissipation_power_ = 0.0;
+    double work_power_ = 0.0;
+    double max_wall_work_ = 0.0;  // largest |work| of the moving walls so far
     double initial_total_ = 0.0;
     double initial_internal_ = 0.0;   // kinetic + elastic at t = 0
     double max_external_work_ = 0.0;  // largest drop of the external potential so far

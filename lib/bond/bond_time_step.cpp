@@ -5,7 +5,9 @@
 // sum (block Gershgorin, 2-norms of the 3x3 blocks); the same bound on M^-1/2 C M^-1/2 gives c.
 // Translational and rotational rows are kept apart so that the report says which governs. The
 // shear spring couples x and theta through the levers l_i, l_j: that coupled shear-rotation mode
-// is usually faster than the axial one.
+// is usually faster than the axial one. The step is that of a damped oscillator with omega and
+// zeta = c / (2 omega) under this integrator, damped_critical_step (lib/force/force_term.hpp);
+// `fiberdem verify` checks it against the bisected stable step for D = 0 ... 100.
 
 #include <algorithm>
 #include <cmath>

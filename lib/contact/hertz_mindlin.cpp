@@ -1,26 +1,57 @@
 #include "lib/contact/hertz_mindlin.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
+#include "lib/contact/hertz_restitution.hpp"
+
 namespace fiberdem {
+
+HertzMindlinPair HertzMindlinPair::from_materials(const ContactMaterial& a,
+                                                  const ContactMaterial& b) {
+    HertzMindlinPair c{};
+    c.Y_star = 1.0 / ((1.0 - sqr(a.nu)) / a.E + (1.0 - sqr(b.nu)) / b.E);
+    c.G_star =
+        1.0 / (2.0 * (2.0 - a.nu) * (1.0 + a.nu) / a.E + 2.0 * (2.0 - b.nu) * (1.0 + b.nu) / b.E);
+    // Pair restitution and friction: geometric means of the two materials. The damping is
+    // calibrated for the model without attraction (docs/contact_model.md), not LIGGGHTS' formula.
+    c.beta = hertz_beta_for_restitution(std::sqrt(a.e * b.e));
+    c.mu = std::sqrt(a.mu * b.mu);
+    return c;
+}
+
+HertzMindlinCoefficients HertzMindlinCoefficients::from(const HertzMindlinPair& pair, double r_a,
+                                                        double r_b, double m_a, double m_b) {
+    // A wall is given as r = m = inf; 1/(1/x + 0) keeps the formulas finite.
+    return HertzMindlinCoefficients{pair.Y_star,
+                                    pair.G_star,
+                                    1.0 / (1.0 / r_a + 1.0 / r_b),
+                                    1.0 / (1.0 / m_a + 1.0 / m_b),
+                                    pair.beta,
+                                    pair.mu};
+}
 
 HertzMindlinCoefficients HertzMindlinCoefficients::from(const ContactMaterial& a,
                                                         const ContactMaterial& b, double r_a,
                                                         double r_b, double m_a, double m_b) {
-    HertzMindlinCoefficients c{};
-    c.Y_star = 1.0 / ((1.0 - sqr(a.nu)) / a.E + (1.0 - sqr(b.nu)) / b.E);
-    c.G_star =
-        1.0 / (2.0 * (2.0 - a.nu) * (1.0 + a.nu) / a.E + 2.0 * (2.0 - b.nu) * (1.0 + b.nu) / b.E);
-    // A wall is given as r = m = inf; 1/(1/x + 0) keeps the formulas finite.
-    c.R_star = 1.0 / (1.0 / r_a + 1.0 / r_b);
-    c.m_star = 1.0 / (1.0 / m_a + 1.0 / m_b);
-    // Pair restitution and friction: geometric means of the two materials.
-    const double e = std::sqrt(a.e * b.e);
-    const double log_e = std::log(e);
-    c.beta = log_e / std::sqrt(sqr(log_e) + sqr(pi));
-    c.mu = std::sqrt(a.mu * b.mu);
-    return c;
+    return from(HertzMindlinPair::from_materials(a, b), r_a, r_b, m_a, m_b);
+}
+
+HertzMindlinPairTable::HertzMindlinPairTable(const std::vector<ContactMaterial>& materials)
+    : n_(materials.size()), pairs_(n_ * n_) {
+    for (std::size_t a = 0; a < n_; ++a)
+        for (std::size_t b = a; b < n_; ++b)
+            pairs_[a * n_ + b] = pairs_[b * n_ + a] =
+                HertzMindlinPair::from_materials(materials[a], materials[b]);
+}
+
+std::vector<HertzMindlinPair> wall_pairs(const ContactMaterial& wall,
+                                         const std::vector<ContactMaterial>& sphere_materials) {
+    std::vector<HertzMindlinPair> out;
+    for (const ContactMaterial& m : sphere_materials)
+        out.push_back(HertzMindlinPair::from_materials(m, wall));
+    return out;
 }
 
 ContactResult hertz_mindlin(const HertzMindlinCoefficients& c, const ContactKinematics& k, Vec3& xi,
@@ -37,9 +68,13 @@ ContactResult hertz_mindlin(const HertzMindlinCoefficients& c, const ContactKine
     const double v_n = k.v_rel.dot(k.n);
     const Vec3 v_t = k.v_rel - v_n * k.n;
 
-    // Normal: elastic + damping; no attraction.
-    double F_n = k_n * k.delta - gamma_n * v_n;
-    if (F_n < 0.0) F_n = 0.0;
+    // Normal: elastic + damping; no attraction (the damping is calibrated for this clamp, so
+    // that a normal impact still rebounds with the requested restitution).
+    const double F_elastic = k_n * k.delta;
+    const double F_n = std::max(0.0, F_elastic - gamma_n * v_n);
+    // Power the normal force takes out of the relative motion beyond the elastic energy's rate:
+    // gamma_n v_n^2, or F_elastic v_n while the clamp holds F_n at zero.
+    const double normal_dissipation = (F_elastic - F_n) * v_n;
 
     // Tangential history: onto the current tangent plane (keeping its length), then advance.
     const double xi_len = xi.norm();
@@ -55,9 +90,9 @@ ContactResult hertz_mindlin(const HertzMindlinCoefficients& c, const ContactKine
         // Sliding: cap at Coulomb and rescale the spring so it holds the capped force.
         F_t *= F_t_max / F_t_len;
         xi = k_t > 0.0 ? Vec3(-F_t / k_t) : Vec3::Zero();
-        out.dissipation = gamma_n * sqr(v_n) - F_t.dot(v_t);
+        out.dissipation = normal_dissipation - F_t.dot(v_t);
     } else {
-        out.dissipation = gamma_n * sqr(v_n) + gamma_t * v_t.squaredNorm();
+        out.dissipation = normal_dissipation + gamma_t * v_t.squaredNorm();
     }
     out.force_on_a = F_n * k.n + F_t;
     out.energy = 0.4 * k_n * sqr(k.delta) + 0.5 * k_t * xi.squaredNorm();

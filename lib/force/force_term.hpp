@@ -21,11 +21,13 @@ struct TermEnergy {
     double potential = 0.0;    ///< energy stored in the term (elastic, gravitational) [J]
     double dissipation = 0.0;  ///< power its dashpots and friction dissipate, >= 0 [W]
     double external = 0.0;     ///< potential of an external field (gravity) [J]
+    double work = 0.0;  ///< power prescribed motions (moving walls) put into the spheres [W]
 
     TermEnergy& operator+=(const TermEnergy& o) {
         potential += o.potential;
         dissipation += o.dissipation;
         external += o.external;
+        work += o.work;
         return *this;
     }
 };
@@ -34,14 +36,19 @@ struct TermEnergy {
 struct TimeStepLimit {
     std::string term;    ///< which term
     std::string mode;    ///< which mode governs, e.g. "shear-rotation"
-    double dt = 0.0;     ///< critical step [s]: 2/omega (sqrt(1 + zeta^2) - zeta)
+    double dt = 0.0;     ///< critical step [s]: 2/omega (sqrt(1 + 4 zeta^2) - 2 zeta)
     double omega = 0.0;  ///< highest angular frequency bound [rad/s]
     double zeta = 0.0;   ///< damping ratio of that mode [-]
 };
 
-/// Critical step of a damped oscillator under (velocity) Verlet: 2/omega (sqrt(1+zeta^2) - zeta).
+/// Critical step of a damped oscillator x'' = -omega^2 x - 2 zeta omega x' under the integrator
+/// of lib/integrate (velocity Verlet whose dashpots see the predicted velocity v + dt a):
+/// 2/omega (sqrt(1 + 4 zeta^2) - 2 zeta), where its amplification matrix has the eigenvalue -1
+/// (-> 1/(2 zeta omega) for strong damping, 1/c for a pure drag c). The textbook
+/// 2/omega (sqrt(1 + zeta^2) - zeta) holds for a half-step velocity and is up to 2x too large
+/// here (measured by bisection in `fiberdem verify`, app/verify/critical_step_study.cpp).
 inline double damped_critical_step(double omega, double zeta) {
-    return 2.0 / omega * (std::sqrt(1.0 + zeta * zeta) - zeta);
+    return 2.0 / omega * (std::sqrt(1.0 + 4.0 * zeta * zeta) - 2.0 * zeta);
 }
 
 class ForceTerm {

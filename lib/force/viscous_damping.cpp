@@ -22,7 +22,8 @@ TermEnergy ViscousDampingTerm::compute(const Particles& p, ForceTorque& ft, cons
 }
 
 std::vector<TimeStepLimit> ViscousDampingTerm::time_step_limits(const Particles&) const {
-    return {TimeStepLimit{name(), "drag", 2.0 / c_, 0.0, 0.0}};
+    // The dashpot sees the predicted velocity v + dt a: stable for dt < 1/c (force_term.hpp).
+    return {TimeStepLimit{name(), "drag", 1.0 / c_, 0.0, 0.0}};
 }
 
 }  // namespace fiberdem

@@ -13,7 +13,8 @@ class ViscousDampingTerm final : public ForceTerm {
     std::string name() const override { return "viscous damping"; }
     std::string describe() const override;
     TermEnergy compute(const Particles& p, ForceTorque& ft, const StepContext& ctx) override;
-    /// A pure drag is stable for dt < 2/c.
+    /// A pure drag under the integrator (dashpots see the predicted velocity) is stable for
+    /// dt < 1/c.
     std::vector<TimeStepLimit> time_step_limits(const Particles&) const override;
 
   private:

@@ -1,8 +1,13 @@
 #include "lib/wall/plane_wall.hpp"
 
+#include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <limits>
 #include <sstream>
+
+#include "lib/contact/hertz_time_step.hpp"
+#include "lib/wall/wall_contact.hpp"
 
 namespace fiberdem {
 
@@ -12,80 +17,111 @@ PlaneWallTerm::PlaneWallTerm(std::vector<PlaneWall> walls,
       sphere_materials_(std::move(sphere_materials)),
       v_impact_(v_impact),
       history_(walls_.size()),
-      wall_force_(walls_.size(), Vec3::Zero()) {}
+      wall_force_(walls_.size(), Vec3::Zero()),
+      wall_contacts_(walls_.size(), 0) {
+    for (PlaneWall& w : walls_) {
+        assert(std::abs(w.normal.norm() - 1.0) < 1e-12);
+        if (w.bounded()) {
+            // Keep the in-plane axis exactly orthogonal to the normal.
+            w.axis = (w.axis - w.axis.dot(w.normal) * w.normal).normalized();
+        }
+        pairs_.push_back(wall_pairs(w.material, sphere_materials_));
+    }
+}
 
 std::string PlaneWallTerm::describe() const {
+    std::size_t planes = 0, rectangles = 0, moving = 0;
+    for (const PlaneWall& w : walls_) {
+        (w.bounded() ? rectangles : planes) += 1;
+        moving += w.motion.moving() ? 1 : 0;
+    }
     std::ostringstream s;
-    s << walls_.size() << " infinite plane" << (walls_.size() == 1 ? "" : "s")
-      << ", tangential history, Coulomb friction";
+    s << planes << " infinite plane" << (planes == 1 ? "" : "s") << ", " << rectangles
+      << " rectangle" << (rectangles == 1 ? "" : "s") << " (" << moving
+      << " moving), tangential history, Coulomb friction";
     return s.str();
 }
 
-TermEnergy PlaneWallTerm::compute(const Particles& p, ForceTorque& ft, const StepContext& ctx) {
-    constexpr double inf = std::numeric_limits<double>::infinity();
+template <bool Bounded>
+TermEnergy PlaneWallTerm::compute_wall(std::size_t w, const Particles& p, ForceTorque& ft,
+                                       const StepContext& ctx) {
+    const PlaneWall& wall = walls_[w];
+    auto& history = history_[w];
+    history.resize(p.size(), Vec3::Zero());
+    // Where the wall is now.
+    const WallPose pose = wall_pose(wall.motion, ctx.time);
+    const Vec3 point = pose.to_world(wall.point);
+    const Vec3 normal = pose.direction_to_world(wall.normal);
+    const Vec3 axis_u = pose.direction_to_world(wall.axis);
+    const Vec3 axis_v = normal.cross(axis_u);
+
     TermEnergy total;
-    for (std::size_t w = 0; w < walls_.size(); ++w) {
-        const PlaneWall& wall = walls_[w];
-        auto& history = history_[w];
-        history.resize(p.size(), Vec3::Zero());
-        wall_force_[w] = Vec3::Zero();
-        for (std::size_t i = 0; i < p.size(); ++i) {
-            const double gap = (p.position[i] - wall.point).dot(wall.normal);
-            const double delta = p.radius[i] - gap;
-            if (delta <= 0.0) {
-                history[i] = Vec3::Zero();  // the contact opened: its history is gone
-                continue;
+    Vec3 force_on_wall = Vec3::Zero();
+    std::size_t contacts = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        if (p.fixed[i]) continue;
+        const Vec3 d = p.position[i] - point;
+        const double h = d.dot(normal);  // signed distance from the plane
+        const double r = p.radius[i];
+        double delta = 0.0;
+        Vec3 n = normal;
+        if constexpr (!Bounded) {
+            delta = r - h;
+        } else {
+            if (std::abs(h) >= r) {
+                delta = 0.0;
+            } else {
+                // Closest point of the plate: clamp the in-plane coordinates.
+                const double a = d.dot(axis_u), b = d.dot(axis_v);
+                const double a_c = std::clamp(a, -wall.half_u, wall.half_u);
+                const double b_c = std::clamp(b, -wall.half_v, wall.half_v);
+                if (a_c == a && b_c == b) {
+                    // Face: the side the centre is on.
+                    delta = r - std::abs(h);
+                    if (h < 0.0) n = -normal;
+                } else {
+                    // Edge or corner.
+                    const Vec3 gap = d - a_c * axis_u - b_c * axis_v;
+                    const double dist = gap.norm();
+                    delta = r - dist;
+                    if (delta > 0.0) n = gap / dist;
+                }
             }
-            // Contact point at the middle of the overlap.
-            const Vec3 arm = -(p.radius[i] - 0.5 * delta) * wall.normal;
-            const ContactKinematics k{delta, wall.normal,
-                                      p.velocity[i] + p.angular_velocity[i].cross(arm)};
-            const auto c = HertzMindlinCoefficients::from(
-                sphere_materials_[p.material[i]], wall.material, p.radius[i], inf, p.mass[i], inf);
-            const ContactResult r = hertz_mindlin(c, k, history[i], ctx.dt);
-            ft.force[i] += r.force_on_a;
-            ft.torque[i] += arm.cross(r.force_on_a);
-            wall_force_[w] -= r.force_on_a;
-            total.potential += r.energy;
-            total.dissipation += r.dissipation;
         }
+        if (delta <= 0.0) {
+            history[i] = Vec3::Zero();  // the contact opened: its history is gone
+            continue;
+        }
+        const WallContactOutcome o = wall_contact(pairs_[w][p.material[i]], p, i, delta, n,
+                                                  wall.motion, ctx.time, history[i], ctx.dt, ft);
+        force_on_wall -= o.force_on_sphere;
+        total.potential += o.energy;
+        total.dissipation += o.dissipation;
+        total.work += o.work_power;
+        ++contacts;
     }
+    wall_force_[w] = force_on_wall;
+    wall_contacts_[w] = contacts;
     return total;
 }
 
-std::vector<TimeStepLimit> hertz_time_step_limits(const std::string& term,
-                                                  const HertzMindlinCoefficients& c, double v) {
-    // Largest overlap of a Hertz impact at speed v, and the tangent stiffness there.
-    const double delta_max =
-        std::pow(15.0 * c.m_star * v * v / (16.0 * c.Y_star * std::sqrt(c.R_star)), 0.4);
-    const double k_max = 2.0 * c.Y_star * std::sqrt(c.R_star * delta_max);
-    const double omega = std::sqrt(k_max / c.m_star);
-    const double S_n = k_max;
-    const double gamma_n = -2.0 * std::sqrt(5.0 / 6.0) * c.beta * std::sqrt(S_n * c.m_star);
-    const double zeta = gamma_n / (2.0 * std::sqrt(k_max * c.m_star));
-    const double t_c = 2.87 * std::pow(sqr(c.m_star) / (c.R_star * sqr(c.Y_star) * v), 0.2);
-
-    TimeStepLimit stability{term, "Hertz normal at impact speed", damped_critical_step(omega, zeta),
-                            omega, zeta};
-    TimeStepLimit resolution{term, "Hertz collision time / 20", t_c / 20.0, 2.0 * pi / t_c, zeta};
-    return {stability, resolution};
+TermEnergy PlaneWallTerm::compute(const Particles& p, ForceTorque& ft, const StepContext& ctx) {
+    TermEnergy total;
+    for (std::size_t w = 0; w < walls_.size(); ++w)
+        total += walls_[w].bounded() ? compute_wall<true>(w, p, ft, ctx)
+                                     : compute_wall<false>(w, p, ft, ctx);
+    return total;
 }
 
 std::vector<TimeStepLimit> PlaneWallTerm::time_step_limits(const Particles& p) const {
     constexpr double inf = std::numeric_limits<double>::infinity();
     std::vector<TimeStepLimit> best;
-    for (const PlaneWall& wall : walls_) {
+    for (std::size_t w = 0; w < walls_.size(); ++w) {
         for (std::size_t i = 0; i < p.size(); ++i) {
             if (p.fixed[i]) continue;
-            const auto c = HertzMindlinCoefficients::from(
-                sphere_materials_[p.material[i]], wall.material, p.radius[i], inf, p.mass[i], inf);
-            auto limits = hertz_time_step_limits(name(), c, v_impact_);
-            if (best.empty()) {
-                best = limits;
-                continue;
-            }
-            for (std::size_t k = 0; k < limits.size(); ++k)
-                if (limits[k].dt < best[k].dt) best[k] = limits[k];
+            const auto c = HertzMindlinCoefficients::from(pairs_[w][p.material[i]], p.radius[i],
+                                                          inf, p.mass[i], inf);
+            keep_smallest(best, hertz_time_step_limits(name(), c, v_impact_));
         }
     }
     return best;

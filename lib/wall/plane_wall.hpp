@@ -1,27 +1,45 @@
 #pragma once
-// Infinite plane walls with the Hertz–Mindlin base contact (the fiber bond model is never a wall
-// model, DESIGN.md §4).
+// Plane walls with the Hertz–Mindlin base contact (the fiber bond model is never a wall model,
+// DESIGN.md §4): infinite planes (a half space: a sphere is pushed out along the normal however
+// deep it is) and bounded rectangles (a two-sided plate of zero thickness with face, edge and
+// corner contact), either of them fixed or moving with a prescribed velocity and angular velocity.
 
-#include <memory>
+#include <string>
 #include <vector>
 
 #include "lib/contact/hertz_mindlin.hpp"
 #include "lib/force/force_term.hpp"
+#include "lib/wall/wall_motion.hpp"
 
 namespace fiberdem {
 
+/// An infinite plane, or a rectangle when half_u > 0 and half_v > 0.
 struct PlaneWall {
-    Vec3 point;   ///< a point on the plane [m]
-    Vec3 normal;  ///< unit normal into the domain
+    Vec3 point;   ///< a point on the plane at t = 0 [m]; a rectangle's centre
+    Vec3 normal;  ///< unit normal at t = 0, into the domain (a rectangle is two-sided)
     ContactMaterial material;
+    WallMotion motion{};        ///< prescribed motion; none by default
+    Vec3 axis = Vec3::Zero();   ///< rectangle: unit in-plane direction of the half size half_u
+    double half_u = 0.0;        ///< rectangle half size along axis [m]
+    double half_v = 0.0;        ///< rectangle half size along normal x axis [m]
+
+    bool bounded() const { return half_u > 0.0 && half_v > 0.0; }
 };
 
-/// All plane walls against all spheres. Cost per sphere and wall: one dot product, plus one
-/// Hertz–Mindlin evaluation when in contact. Holds the tangential history per (wall, sphere).
+/// A rectangle with centre, normal, in-plane axis and half sizes [m].
+inline PlaneWall rectangle_wall(const Vec3& centre, const Vec3& normal, const Vec3& axis,
+                                double half_u, double half_v, const ContactMaterial& material,
+                                const WallMotion& motion = {}) {
+    return PlaneWall{centre, normal, material, motion, axis, half_u, half_v};
+}
+
+/// All plane walls against all free spheres. Cost per sphere and wall: one dot product (plane)
+/// or a clamp of two coordinates (rectangle), plus one Hertz–Mindlin evaluation in contact.
+/// Holds the tangential history per (wall, sphere); it is dropped when the contact opens.
 class PlaneWallTerm final : public ForceTerm {
   public:
     /// sphere_materials[k] is the contact material of material index k; v_impact [m/s] is the
-    /// expected impact speed used for the collision-time limit.
+    /// expected impact speed used for the time-step limits.
     PlaneWallTerm(std::vector<PlaneWall> walls, std::vector<ContactMaterial> sphere_materials,
                   double v_impact);
 
@@ -32,19 +50,22 @@ class PlaneWallTerm final : public ForceTerm {
 
     /// Total force of the spheres on wall w at the last evaluation [N].
     const std::vector<Vec3>& wall_forces() const { return wall_force_; }
+    /// Spheres touching wall w at the last evaluation.
+    const std::vector<std::size_t>& wall_contacts() const { return wall_contacts_; }
     const std::vector<PlaneWall>& walls() const { return walls_; }
 
   private:
+    template <bool Bounded>
+    TermEnergy compute_wall(std::size_t w, const Particles& p, ForceTorque& ft,
+                            const StepContext& ctx);
+
     std::vector<PlaneWall> walls_;
     std::vector<ContactMaterial> sphere_materials_;
+    std::vector<std::vector<HertzMindlinPair>> pairs_;  ///< [wall][sphere material]
     double v_impact_;
     std::vector<std::vector<Vec3>> history_;  ///< [wall][sphere] tangential displacement [m]
     std::vector<Vec3> wall_force_;
+    std::vector<std::size_t> wall_contacts_;
 };
-
-/// Hertz limits for one sphere hitting a body at speed v: the stiffness at the largest overlap
-/// gives the stability step, and a twentieth of the collision time resolves the impact.
-std::vector<TimeStepLimit> hertz_time_step_limits(const std::string& term,
-                                                  const HertzMindlinCoefficients& c, double v);
 
 }  // namespace fiberdem

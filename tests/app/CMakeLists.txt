@@ -21,3 +21,9 @@ add_executable(scene_tests scene_test.cpp)
 target_link_libraries(scene_tests PRIVATE fiberdem_app fiberdem_catch_main fiberdem_warnings)
 catch_discover_tests(scene_tests)
 # --- end scene_tests -----------------------------------------------------------------------------
+
+# --- verify_tests: `fiberdem verify` cases, critical-step bisection, stability corners ---------
+add_executable(verify_tests verify_test.cpp)
+target_link_libraries(verify_tests PRIVATE fiberdem_app fiberdem_catch_main fiberdem_warnings)
+catch_discover_tests(verify_tests)
+# --- end verify_tests ----------------------------------------------------------------------------

@@ -7,7 +7,12 @@ add_executable(lib_tests
   bond/bond_dynamics_test.cpp
   bond/bond_time_step_test.cpp
   contact/hertz_mindlin_test.cpp
+  contact/hertz_restitution_test.cpp
+  contact/sphere_contact_term_test.cpp
+  contact/fiber_contact_test.cpp
   wall/plane_wall_test.cpp
+  wall/incline_test.cpp
+  wall/mesh_wall_test.cpp
   integrate/velocity_verlet_test.cpp
 )
 target_link_libraries(lib_tests PRIVATE fiberdem_lib fiberdem_catch_main fiberdem_warnings)

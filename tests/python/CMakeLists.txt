@@ -3,6 +3,12 @@ set(FIBERDEM_PY_TESTS
   run_outputs_test
   bad_input_test
   breakage_test
+  output_files_test
+  examples_run_test
+  paraview_render_test
+  paraview_gui_test
+  forced_dt_test
+  verify_cli_test
 )
 foreach(t ${FIBERDEM_PY_TESTS})
   add_test(NAME python_${t}

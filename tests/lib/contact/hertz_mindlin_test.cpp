@@ -3,6 +3,8 @@
 
 #include "lib/contact/hertz_mindlin.hpp"
 
+#include "lib/contact/hertz_restitution.hpp"
+
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <limits>
@@ -35,9 +37,9 @@ TEST_CASE("hertz mindlin: pair coefficients by hand", "[contact][hertz]") {
                           .epsilon(round_off));
     CHECK(c.R_star == Approx(1.0e-3 * 2.0e-3 / 3.0e-3).epsilon(round_off));
     CHECK(c.m_star == Approx(1.0e-5 * 8.0e-5 / 9.0e-5).epsilon(round_off));
-    // Pair restitution sqrt(0.5 * 0.8) = sqrt(0.4); beta = ln e / sqrt(ln^2 e + pi^2).
-    const double ln_e = std::log(std::sqrt(0.4));
-    CHECK(c.beta == Approx(ln_e / std::sqrt(ln_e * ln_e + pi * pi)).epsilon(round_off));
+    // Pair restitution sqrt(0.5 * 0.8) = sqrt(0.4); beta calibrated for the model without
+    // attraction (hertz_restitution_test.cpp checks the calibration).
+    CHECK(c.beta == hertz_beta_for_restitution(std::sqrt(0.4)));
     CHECK(c.mu == Approx(std::sqrt(0.4 * 0.3)).epsilon(round_off));
 
     // A wall is r = m = inf: the sphere's own radius and mass remain.
@@ -92,9 +94,13 @@ TEST_CASE("hertz mindlin: normal damping is gamma_n = -2 sqrt(5/6) beta sqrt(S_n
     CHECK(r.force_on_a.dot(n) == Approx(F_n).epsilon(round_off));
     CHECK(r.dissipation == Approx(gamma_n * v_n * v_n).epsilon(round_off));
 
-    // Separating fast, the dashpot would pull: the normal force is clamped at zero instead.
+    // Separating fast, the dashpot would pull: the normal force is clamped at zero instead, and
+    // the power lost is the elastic force's work on the separation, F_elastic v_n.
     const ContactResult pulling = hertz_mindlin(c, {delta, n, 100.0 * n}, xi, 1e-6);
     CHECK(pulling.force_on_a.dot(n) == 0.0);
+    CHECK(pulling.dissipation ==
+          Approx(4.0 / 3.0 * c.Y_star * std::sqrt(c.R_star * delta) * delta * 100.0)
+              .epsilon(round_off));
 }
 
 TEST_CASE("hertz mindlin: tangential spring with history and the Coulomb cap",

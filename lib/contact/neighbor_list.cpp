@@ -1,0 +1,99 @@
+#include "lib/contact/neighbor_list.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+
+namespace fiberdem {
+
+bool NeighborList::stale(const Particles& p) const {
+    if (x_at_build_.size() != p.size() || builds_ == 0) return true;
+    const double limit2 = sqr(0.5 * skin_);
+    for (std::size_t i = 0; i < p.size(); ++i)
+        if ((p.position[i] - x_at_build_[i]).squaredNorm() > limit2) return true;
+    return false;
+}
+
+void NeighborList::build(const Particles& p, const PairExclusions& exclusions) {
+    const std::size_t n = p.size();
+    ++builds_;
+    x_at_build_ = p.position;
+    std::swap(row_start_, old_row_start_);
+    std::swap(partner_, old_partner_);
+    row_start_.assign(n + 1, 0);
+    partner_.clear();
+    if (n == 0) return;
+
+    // Grid: cells at least one cut-off wide over the spheres' bounding box; coarser when the
+    // spheres are spread so thin that the grid would need more than 8 cells per sphere.
+    Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+    double r_max = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+        lo = lo.cwiseMin(p.position[i]);
+        hi = hi.cwiseMax(p.position[i]);
+        r_max = std::max(r_max, p.radius[i]);
+    }
+    const Vec3 extent = (hi - lo).cwiseMax(Vec3::Constant(1e-300));
+    const std::size_t max_cells = 8 * n + 64;
+    double h = 2.0 * r_max + skin_;
+    std::array<std::size_t, 3> dims{};
+    for (;;) {
+        for (int k = 0; k < 3; ++k)
+            dims[k] = std::max<std::size_t>(1, static_cast<std::size_t>(extent[k] / h) + 1);
+        if (dims[0] * dims[1] * dims[2] <= max_cells) break;
+        h *= 1.26;
+    }
+    cell_size_ = h;
+    const double inv_h = 1.0 / h;
+    const std::size_t cells = dims[0] * dims[1] * dims[2];
+
+    // Counting sort of the spheres by cell (stable: ascending index within a cell).
+    cell_of_.resize(n);
+    cell_start_.assign(cells + 1, 0);
+    for (std::size_t i = 0; i < n; ++i) {
+        const Vec3 s = (p.position[i] - lo) * inv_h;
+        const auto ix = std::min(dims[0] - 1, static_cast<std::size_t>(s.x()));
+        const auto iy = std::min(dims[1] - 1, static_cast<std::size_t>(s.y()));
+        const auto iz = std::min(dims[2] - 1, static_cast<std::size_t>(s.z()));
+        cell_of_[i] = static_cast<std::uint32_t>((iz * dims[1] + iy) * dims[0] + ix);
+        ++cell_start_[cell_of_[i] + 1];
+    }
+    for (std::size_t c = 0; c < cells; ++c) cell_start_[c + 1] += cell_start_[c];
+    by_cell_.resize(n);
+    {
+        std::vector<std::uint32_t>& fill = fill_;
+        fill.assign(cell_start_.begin(), cell_start_.end() - 1);
+        for (std::size_t i = 0; i < n; ++i)
+            by_cell_[fill[cell_of_[i]]++] = static_cast<std::int32_t>(i);
+    }
+
+    // Pairs: each sphere scans the 27 cells around its own for partners j > i.
+    for (std::size_t i = 0; i < n; ++i) {
+        const std::size_t c = cell_of_[i];
+        const std::size_t ix = c % dims[0], iy = (c / dims[0]) % dims[1], iz = c / (dims[0] * dims[1]);
+        const Vec3& x_i = p.position[i];
+        const double r_i = p.radius[i] + skin_;
+        const bool fixed_i = p.fixed[i] != 0;
+        const std::size_t row = partner_.size();
+        for (std::size_t z = iz > 0 ? iz - 1 : 0; z <= std::min(iz + 1, dims[2] - 1); ++z)
+            for (std::size_t y = iy > 0 ? iy - 1 : 0; y <= std::min(iy + 1, dims[1] - 1); ++y)
+                for (std::size_t x = ix > 0 ? ix - 1 : 0; x <= std::min(ix + 1, dims[0] - 1);
+                     ++x) {
+                    const std::size_t cell = (z * dims[1] + y) * dims[0] + x;
+                    for (std::uint32_t k = cell_start_[cell]; k < cell_start_[cell + 1]; ++k) {
+                        const std::int32_t j = by_cell_[k];
+                        if (j <= static_cast<std::int32_t>(i)) continue;
+                        if (fixed_i && p.fixed[j]) continue;
+                        const double cut = r_i + p.radius[j];
+                        if ((p.position[j] - x_i).squaredNorm() >= cut * cut) continue;
+                        if (exclusions.contains(static_cast<std::int32_t>(i), j)) continue;
+                        partner_.push_back(j);
+                    }
+                }
+        std::sort(partner_.begin() + static_cast<std::ptrdiff_t>(row), partner_.end());
+        row_start_[i + 1] = static_cast<std::int32_t>(partner_.size());
+    }
+}
+
+}  // namespace fiberdem

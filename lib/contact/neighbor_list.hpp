@@ -1,0 +1,68 @@
+#pragma once
+// Verlet neighbour list of sphere pairs from a cell list (DESIGN.md §4): every pair i < j whose
+// surfaces are closer than the skin, built in O(N) and kept until some sphere has moved more
+// than half the skin, so that no contact can be missed in between.
+
+#include <cstdint>
+#include <vector>
+
+#include "lib/contact/pair_exclusions.hpp"
+#include "lib/state/particles.hpp"
+
+namespace fiberdem {
+
+/// Half list in CSR form: the partners j > i of sphere i are partner[row_start[i] ..
+/// row_start[i+1]), ascending. Pairs of two fixed spheres and excluded pairs are left out.
+class NeighborList {
+  public:
+    explicit NeighborList(double skin) : skin_(skin) {}
+
+    /// True before the first build, when the sphere count changed, or when some sphere has moved
+    /// more than skin/2 since the last build. Cost: one squared distance per sphere.
+    bool stale(const Particles& p) const;
+
+    /// Rebuilds the list: pairs with |x_i - x_j| < r_i + r_j + skin. Cells are at least
+    /// 2 r_max + skin wide; spheres are binned by a counting sort (O(N)), each scans its 27
+    /// neighbouring cells. Keeps the previous list for carry_over.
+    void build(const Particles& p, const PairExclusions& exclusions);
+
+    /// Values of the previous list's pairs moved onto the current list (a merge of the sorted
+    /// rows, O(pairs)); pairs new to the list get `fresh`.
+    template <class T>
+    void carry_over(const std::vector<T>& old_values, std::vector<T>& new_values,
+                    const T& fresh) const {
+        new_values.assign(partner_.size(), fresh);
+        if (old_row_start_.empty()) return;
+        const std::size_t rows = std::min(old_row_start_.size(), row_start_.size()) - 1;
+        for (std::size_t i = 0; i < rows; ++i) {
+            std::int32_t a = old_row_start_[i];
+            const std::int32_t a_end = old_row_start_[i + 1];
+            for (std::int32_t k = row_start_[i]; k < row_start_[i + 1]; ++k) {
+                while (a < a_end && old_partner_[a] < partner_[k]) ++a;
+                if (a < a_end && old_partner_[a] == partner_[k]) new_values[k] = old_values[a];
+            }
+        }
+    }
+
+    double skin() const { return skin_; }
+    std::size_t pair_count() const { return partner_.size(); }
+    std::size_t builds() const { return builds_; }
+    const std::vector<std::int32_t>& row_start() const { return row_start_; }
+    const std::vector<std::int32_t>& partner() const { return partner_; }
+    double cell_size() const { return cell_size_; }
+
+  private:
+    double skin_;
+    std::size_t builds_ = 0;
+    double cell_size_ = 0.0;
+    std::vector<Vec3> x_at_build_;
+    std::vector<std::int32_t> row_start_, partner_;
+    std::vector<std::int32_t> old_row_start_, old_partner_;
+    // Cell list scratch, kept to avoid allocation at rebuilds.
+    std::vector<std::uint32_t> cell_of_;
+    std::vector<std::uint32_t> cell_start_;
+    std::vector<std::int32_t> by_cell_;
+    std::vector<std::uint32_t> fill_;
+};
+
+}  // namespace fiberdem

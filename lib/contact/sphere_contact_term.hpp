@@ -1,0 +1,60 @@
+#pragma once
+// Sphere–sphere contacts (DESIGN.md §4): Hertz–Mindlin with tangential history and Coulomb
+// friction between every pair of spheres that is not bonded — different fibers, non-neighbour
+// spheres of one fiber, and the two spheres of a broken bond.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "lib/contact/hertz_mindlin.hpp"
+#include "lib/contact/neighbor_list.hpp"
+#include "lib/force/force_term.hpp"
+#include "lib/state/bonds.hpp"
+
+namespace fiberdem {
+
+/// The contact loop over a Verlet list. The list is rebuilt when a sphere has moved more than
+/// half the skin or a bond has broken since the last build. The tangential history is one Vec3
+/// per listed pair, carried over to the new list at every rebuild (pairs that stay listed keep
+/// it), rotated onto the current tangent plane at every step and dropped when the contact opens.
+/// Cost per listed pair: one squared distance; per contact one hertz_mindlin (about 100 flops),
+/// 2 gathers and 2 scatters. No allocation per step; rows of the list are independent, so the
+/// loop can later run on threads with per-thread force buffers.
+class SphereContactTerm final : public ForceTerm {
+  public:
+    /// materials[k]: contact material of material index k. bonds: the bonds whose intact pairs
+    /// never collide (may be nullptr; held, not owned). skin [m] > 0. v_impact [m/s]: the
+    /// expected relative impact speed, for the time-step limits.
+    SphereContactTerm(std::vector<ContactMaterial> materials, const Bonds* bonds, double skin,
+                      double v_impact);
+
+    std::string name() const override { return "sphere-sphere contacts (Hertz-Mindlin)"; }
+    std::string describe() const override;
+    TermEnergy compute(const Particles& p, ForceTorque& ft, const StepContext& ctx) override;
+    std::vector<TimeStepLimit> time_step_limits(const Particles& p) const override;
+
+    /// Pairs in contact (overlap > 0) at the last evaluation.
+    std::size_t contact_count() const { return contacts_; }
+    /// Largest overlap of the last evaluation [m].
+    double max_overlap() const { return max_overlap_; }
+    const NeighborList& neighbor_list() const { return list_; }
+    /// Tangential history of listed pair k (as in neighbor_list().partner()) [m].
+    const std::vector<Vec3>& history() const { return history_; }
+
+  private:
+    void rebuild(const Particles& p);
+
+    std::vector<ContactMaterial> materials_;
+    HertzMindlinPairTable pairs_;
+    const Bonds* bonds_;
+    double v_impact_;
+    NeighborList list_;
+    std::size_t intact_at_build_ = 0;
+    std::vector<Vec3> history_, old_history_;
+    std::vector<double> inv_mass_;  ///< 0 for fixed spheres
+    std::size_t contacts_ = 0;
+    double max_overlap_ = 0.0;
+};
+
+}  // namespace fiberdem
