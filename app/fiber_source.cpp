@@ -114,6 +114,14 @@ std::vector<geometry::RigidTransform> copy_transforms(const Scene& scene, const 
     obstacles.spheres = &grid;
     for (const WallSpec& w : scene.walls) {
         if (w.type == WallSpec::Type::plane) obstacles.planes.push_back({w.point, w.normal});
+        if (w.type == WallSpec::Type::rectangle) {
+            // A two-sided plate: keep r away from its two triangles.
+            const Vec3 u = w.half_u * w.axis, v = w.half_v * w.normal.cross(w.axis);
+            TriangleMesh plate;
+            plate.vertices = {w.point - u - v, w.point + u - v, w.point + u + v, w.point - u + v};
+            plate.triangles = {{0, 1, 2}, {0, 2, 3}};
+            obstacles.meshes.push_back(std::make_shared<geometry::MeshQuery>(std::move(plate)));
+        }
     }
     for (const TriangleMesh& m : mesh_walls)
         obstacles.meshes.push_back(std::make_shared<geometry::MeshQuery>(m));

@@ -30,10 +30,10 @@ FiberGroupSpec group_properties(const FiberSpec& spec, std::size_t g);
 std::vector<SourceFiber> read_fiber_source(const FiberSpec& spec);
 
 /// The rigid motions of the source's copies: the identity alone without copies; lattice
-/// offsets; or random copies placed off every sphere in `placed`, the plane walls and the mesh
-/// walls of the scene. Random insertion that stops early is an error naming the source, unless
-/// allow_fewer is set (then a note says how many were placed and why it stopped). Appends what
-/// it did to `notes`. Throws SceneError.
+/// offsets; or random copies placed off every sphere in `placed`, the planes (half-spaces),
+/// rectangles (plates) and mesh walls of the scene. Random insertion that stops early is an error
+/// naming the source, unless allow_fewer is set (then a note says how many were placed and why it
+/// stopped). Appends what it did to `notes`. Throws SceneError.
 std::vector<geometry::RigidTransform> copy_transforms(const Scene& scene, const FiberSpec& spec,
                                                       const std::vector<SourceFiber>& fibers,
                                                       const Particles& placed,

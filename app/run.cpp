@@ -145,7 +145,7 @@ nlohmann::json scene_json(const Scene& s) {
                                   {"poissonsRatio", m.contact.nu},
                                   {"coefficientRestitution", m.contact.e},
                                   {"coefficientFriction", m.contact.mu}};
-    for (const auto& f : s.fibers)
+    for (const auto& f : s.fibers) {
         j["fibers"].push_back({{"file", f.file.string()},
                                {"material", s.materials[f.material].name},
                                {"radius", f.radius},
@@ -154,7 +154,23 @@ nlohmann::json scene_json(const Scene& s) {
                                {"keep_original_shape", f.keep_original_shape},
                                {"fit", f.fit == geometry::Fit::spacing ? "spacing" : "length"},
                                {"fixed_first", f.fixed_first},
-                               {"fixed_last", f.fixed_last}});
+                               {"fixed_last", f.fixed_last},
+                               {"scale", f.placement.scale}});
+        // gmsh groups with their resolved properties, and the copies.
+        for (const auto& g : f.groups)
+            j["fibers"].back()["groups"].push_back(
+                {{"name", g.name},
+                 {"material", s.materials[std::size_t(g.material)].name},
+                 {"radius", g.radius},
+                 {"spacing", g.spacing},
+                 {"maxDistanceBond", g.max_distance_bond},
+                 {"keep_original_shape", g.keep_original_shape},
+                 {"fit", g.fit == geometry::Fit::spacing ? "spacing" : "length"}});
+        if (f.copies.kind == CopiesSpec::Kind::lattice)
+            j["fibers"].back()["copies"] = {{"lattice", f.copies.lattice}};
+        if (f.copies.kind == CopiesSpec::Kind::random)
+            j["fibers"].back()["copies"] = {{"random", f.copies.count}, {"seed", f.copies.seed}};
+    }
     for (const auto& w : s.walls) {
         if (w.type == WallSpec::Type::mesh) {
             j["walls"].push_back({{"type", "mesh"},

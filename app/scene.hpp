@@ -68,8 +68,10 @@ struct CopiesSpec {
 };
 
 struct FiberSpec {
-    std::filesystem::path file;        ///< curve or gmsh file, resolved against the scene's folder
-    std::string key;                   ///< "fibers[2]", for messages
+    std::filesystem::path file;  ///< curve or gmsh file, resolved against the scene's folder
+    std::string key;             ///< "fibers[2]", for messages
+    /// A curve file's fiber properties; for a gmsh file the defaults of its groups (radius and
+    /// spacing 0, material 0 when [fibers.groups.NAME] tables give them instead).
     double radius = 0.0;               ///< [m]
     double spacing = 0.0;              ///< s_0 [m]
     double max_distance_bond = 0.0;    ///< maxDistanceBond [m]

@@ -43,6 +43,12 @@ std::string join_numbers(const std::vector<T>& values) {
     return s.str();
 }
 
+/// A 1D physical group of the open model.
+struct GmshGroup {
+    int tag = 0;
+    std::string name;  ///< empty when the file gives none
+};
+
 std::vector<GmshGroup> curve_groups() {
     gmsh::vectorpair dim_tags;
     gmsh::model::getPhysicalGroups(dim_tags, 1);
@@ -261,16 +267,6 @@ std::string chain_label(const std::string& where, std::size_t n, const PieceSet&
 bool is_gmsh_file(const std::filesystem::path& file) {
     const std::string e = lower_extension(file);
     return e == ".geo" || e == ".msh";
-}
-
-std::vector<GmshGroup> read_gmsh_curve_groups(const std::filesystem::path& file) {
-    GmshSession session;
-    session.open(file);
-    try {
-        return curve_groups();
-    } catch (const std::string& message) {
-        throw GeometryError(file.string() + ": gmsh: " + message);
-    }
 }
 
 std::vector<GmshFiber> read_gmsh_fibers(const std::filesystem::path& file,

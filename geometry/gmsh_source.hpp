@@ -33,15 +33,6 @@ struct GmshFiber {
     std::string label;        ///< for messages: helix.geo: group "helix": fiber 1 (curve 1)
 };
 
-/// A 1D physical group of a gmsh file.
-struct GmshGroup {
-    int tag = 0;
-    std::string name;  ///< empty when the file gives none
-};
-
-/// Reads the 1D physical groups of a .geo or .msh file (for listings and checks).
-std::vector<GmshGroup> read_gmsh_curve_groups(const std::filesystem::path& file);
-
 /// Reads and discretises the fibers of each request, in request order and, within one, in
 /// chain order (chains ordered by their smallest curve or element tag). `scale` multiplies all
 /// coordinates before discretisation. Throws GeometryError (naming the file, the group, the

@@ -34,7 +34,7 @@ VerifyCase axial_chain_case(bool quick) {
         "cos(omega_k t)";
     c.measure = "max over spheres and samples |u_n - u_exact| / (2a), over one period of mode 1";
     c.dt_critical = critical_step(probe.p, bond_terms(probe));
-    c.fractions = halving_ladder(0.25, quick ? 3 : 6);
+    c.fractions = halving_ladder(0.5, quick ? 4 : 7);
     const double dt_fine = c.fractions.back() * c.dt_critical;
     c.tolerance = sqr(omega_last * dt_fine);
     c.tolerance_note =

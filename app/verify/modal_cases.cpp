@@ -124,7 +124,7 @@ VerifyCase energy_drift_case(bool quick) {
     c.reference = "energy conservation: kinetic + elastic = E_0";
     c.measure = "max_t |E(t) - E_0| / E_0 over 50 periods of the estimated fastest mode";
     c.dt_critical = critical_step(probe.p, bond_terms(probe));
-    c.fractions = halving_ladder(0.25, quick ? 3 : 6);
+    c.fractions = halving_ladder(0.5, quick ? 4 : 7);
     const double omega_est = 2.0 / c.dt_critical;
     const double dt_fine = c.fractions.back() * c.dt_critical;
     c.tolerance = 0.25 * sqr(omega_est * dt_fine);

@@ -66,7 +66,7 @@ VerifyCase axial_pair_case(double D, bool quick) {
     c.reference = "damped oscillator m* u'' = -k_n u - d_n u', omega_0 = sqrt(k_n/m*), ratio D";
     c.measure = "max |u - u_exact| / u_0 over 3 periods";
     c.dt_critical = critical_step(probe.p, bond_terms(probe));
-    c.fractions = halving_ladder(0.25, quick ? 3 : 6);
+    c.fractions = halving_ladder(0.5, quick ? 4 : 7);
     const double dt_fine = c.fractions.back() * c.dt_critical;
     c.tolerance = sqr(omega_0 * dt_fine);
     c.tolerance_note =
@@ -137,7 +137,7 @@ VerifyCase shear_pair_case(bool quick) {
         "y_0 cos(omega t)";
     c.measure = "max |s_t - y_0 cos(omega t)| / y_0 over 3 periods";
     c.dt_critical = critical_step(probe.p, bond_terms(probe));
-    c.fractions = halving_ladder(0.25, quick ? 3 : 6);
+    c.fractions = halving_ladder(0.5, quick ? 4 : 7);
     const double dt_fine = c.fractions.back() * c.dt_critical;
     c.tolerance = sqr(omega * dt_fine);
     c.tolerance_note = "(omega dt)^2, as the axial pair";

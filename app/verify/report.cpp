@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 #include <sstream>
 
 #include "app/verify/case_support.hpp"
@@ -56,13 +57,15 @@ std::string quote_for_shell(const std::string& s) {
 
 std::string cases_summary_markdown(const std::vector<CaseResult>& results) {
     std::ostringstream s;
-    s << "| case | reference | rungs dt/dt_c | finest: steps | wall [s] | error | order "
-         "(expected) | tolerance | result |\n";
+    s << "| case | error at dt = auto (0.5 dt_c) | finest dt/dt_c | steps | wall [s] | error | "
+         "order (expected) | tolerance | result |\n";
     s << "|---|---|---|---|---|---|---|---|---|\n";
     for (const CaseResult& r : results) {
         const RungResult& fine = r.rungs.back();
-        s << "| " << r.spec.name << " | " << r.spec.reference << " | "
-          << num(r.rungs.front().fraction) << " … " << num(fine.fraction) << " | "
+        double at_auto = std::numeric_limits<double>::quiet_NaN();
+        for (const RungResult& g : r.rungs)
+            if (g.fraction == 0.5) at_auto = g.outcome.error;
+        s << "| " << r.spec.name << " | " << num(at_auto, 2) << " | " << num(fine.fraction) << " | "
           << fine.outcome.steps << " | " << num(fine.outcome.wall_s, 2) << " | "
           << num(fine.outcome.error, 2) << " | " << num(fine.order, 3) << " ("
           << expected_order(r.spec.convergence) << ") | " << num(r.spec.tolerance, 2) << " | "

@@ -4,10 +4,10 @@
 namespace fiberdem {
 
 struct ContactMaterial {
-    double E;    ///< youngsModulus [Pa]
-    double nu;   ///< poissonsRatio [-]
-    double e;    ///< coefficientRestitution [-], in (0, 1]
-    double mu;   ///< coefficientFriction [-], >= 0
+    double E;   ///< youngsModulus [Pa]
+    double nu;  ///< poissonsRatio [-]
+    double e;   ///< coefficientRestitution [-], in (0, 1]
+    double mu;  ///< coefficientFriction [-], >= 0
 };
 
 }  // namespace fiberdem

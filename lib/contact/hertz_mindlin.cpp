@@ -24,12 +24,9 @@ HertzMindlinPair HertzMindlinPair::from_materials(const ContactMaterial& a,
 HertzMindlinCoefficients HertzMindlinCoefficients::from(const HertzMindlinPair& pair, double r_a,
                                                         double r_b, double m_a, double m_b) {
     // A wall is given as r = m = inf; 1/(1/x + 0) keeps the formulas finite.
-    return HertzMindlinCoefficients{pair.Y_star,
-                                    pair.G_star,
-                                    1.0 / (1.0 / r_a + 1.0 / r_b),
-                                    1.0 / (1.0 / m_a + 1.0 / m_b),
-                                    pair.beta,
-                                    pair.mu};
+    return HertzMindlinCoefficients{
+        pair.Y_star, pair.G_star, 1.0 / (1.0 / r_a + 1.0 / r_b), 1.0 / (1.0 / m_a + 1.0 / m_b),
+        pair.beta,   pair.mu};
 }
 
 HertzMindlinCoefficients HertzMindlinCoefficients::from(const ContactMaterial& a,
@@ -77,7 +74,13 @@ ContactResult hertz_mindlin(const HertzMindlinCoefficients& c, const ContactKine
     const double normal_dissipation = (F_elastic - F_n) * v_n;
 
     // Tangential history: onto the current tangent plane (keeping its length), then advance.
+    // The spring's energy at the previous step, with the stiffness at the previous overlap
+    // delta + v_n dt, closes the energy balance below.
     const double xi_len = xi.norm();
+    const double U_t_old = dt > 0.0 ? 0.5 * 8.0 * c.G_star *
+                                          std::sqrt(c.R_star * std::max(0.0, k.delta + v_n * dt)) *
+                                          sqr(xi_len)
+                                    : 0.0;
     xi -= xi.dot(k.n) * k.n;
     const double xi_proj = xi.norm();
     if (xi_proj > 0.0) xi *= xi_len / xi_proj;
@@ -86,16 +89,29 @@ ContactResult hertz_mindlin(const HertzMindlinCoefficients& c, const ContactKine
     Vec3 F_t = -k_t * xi - gamma_t * v_t;
     const double F_t_max = c.mu * F_n;
     const double F_t_len = F_t.norm();
-    if (F_t_len > F_t_max) {
-        // Sliding: cap at Coulomb and rescale the spring so it holds the capped force.
+    const bool sliding = F_t_len > F_t_max;
+    if (sliding) {
+        // Sliding: the force is capped at Coulomb (dashpot included), and the spring saturates:
+        // it keeps its direction and holds at most the capped force. (LIGGGHTS caps only the
+        // spring and lets the dashpot exceed mu F_n; resetting the spring to the whole capped
+        // force instead would, at a small overlap where the dashpot dominates, stretch it to
+        // mu F_n / k_t ~ delta^(-1/4).)
         F_t *= F_t_max / F_t_len;
-        xi = k_t > 0.0 ? Vec3(-F_t / k_t) : Vec3::Zero();
-        out.dissipation = normal_dissipation - F_t.dot(v_t);
-    } else {
-        out.dissipation = normal_dissipation + gamma_t * v_t.squaredNorm();
+        const double xi_len_now = xi.norm();
+        if (k_t * xi_len_now > F_t_max) xi *= F_t_max / (k_t * xi_len_now);
     }
+    const double U_t = 0.5 * k_t * xi.squaredNorm();
+    // Tangential dissipation: the power the tangential force takes out of the relative motion,
+    // less the rate of the spring's energy. The incremental Mindlin spring is not conservative
+    // (its stiffness follows the overlap, and sliding resets it), so this balance, not the
+    // dashpot and friction alone, is what keeps kinetic + elastic + dissipated constant.
+    // Without a step (dt = 0): the instantaneous dashpot or friction power.
+    const double tangential_dissipation =
+        dt > 0.0 ? -F_t.dot(v_t) - (U_t - U_t_old) / dt
+                 : (sliding ? -F_t.dot(v_t) : gamma_t * v_t.squaredNorm());
+    out.dissipation = normal_dissipation + tangential_dissipation;
     out.force_on_a = F_n * k.n + F_t;
-    out.energy = 0.4 * k_n * sqr(k.delta) + 0.5 * k_t * xi.squaredNorm();
+    out.energy = 0.4 * k_n * sqr(k.delta) + U_t;
     return out;
 }
 

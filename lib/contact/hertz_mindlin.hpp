@@ -68,7 +68,9 @@ struct ContactKinematics {
 struct ContactResult {
     Vec3 force_on_a = Vec3::Zero();  ///< [N], applied at the contact point
     double energy = 0.0;             ///< Hertz elastic energy + tangential spring energy [J]
-    double dissipation = 0.0;        ///< power lost to damping and sliding, >= 0 [W]
+    double dissipation = 0.0;  ///< power lost to damping and sliding [W]; the tangential part is
+                               ///< the balance of the incremental spring, briefly < 0 when its
+                               ///< stiffness grows with the overlap
 };
 
 /// Evaluates the contact and advances the tangential history xi [m] by one step dt [s]:

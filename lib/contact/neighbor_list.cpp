@@ -71,15 +71,15 @@ void NeighborList::build(const Particles& p, const PairExclusions& exclusions) {
     // Pairs: each sphere scans the 27 cells around its own for partners j > i.
     for (std::size_t i = 0; i < n; ++i) {
         const std::size_t c = cell_of_[i];
-        const std::size_t ix = c % dims[0], iy = (c / dims[0]) % dims[1], iz = c / (dims[0] * dims[1]);
+        const std::size_t ix = c % dims[0], iy = (c / dims[0]) % dims[1],
+                          iz = c / (dims[0] * dims[1]);
         const Vec3& x_i = p.position[i];
         const double r_i = p.radius[i] + skin_;
         const bool fixed_i = p.fixed[i] != 0;
         const std::size_t row = partner_.size();
         for (std::size_t z = iz > 0 ? iz - 1 : 0; z <= std::min(iz + 1, dims[2] - 1); ++z)
             for (std::size_t y = iy > 0 ? iy - 1 : 0; y <= std::min(iy + 1, dims[1] - 1); ++y)
-                for (std::size_t x = ix > 0 ? ix - 1 : 0; x <= std::min(ix + 1, dims[0] - 1);
-                     ++x) {
+                for (std::size_t x = ix > 0 ? ix - 1 : 0; x <= std::min(ix + 1, dims[0] - 1); ++x) {
                     const std::size_t cell = (z * dims[1] + y) * dims[0] + x;
                     for (std::uint32_t k = cell_start_[cell]; k < cell_start_[cell + 1]; ++k) {
                         const std::int32_t j = by_cell_[k];

@@ -34,8 +34,7 @@ void SphereContactTerm::rebuild(const Particles& p) {
     intact_at_build_ = bonds_ != nullptr ? bonds_->count_intact() : 0;
 }
 
-TermEnergy SphereContactTerm::compute(const Particles& p, ForceTorque& ft,
-                                      const StepContext& ctx) {
+TermEnergy SphereContactTerm::compute(const Particles& p, ForceTorque& ft, const StepContext& ctx) {
     const std::size_t n = p.size();
     if (inv_mass_.size() != n) {
         inv_mass_.resize(n);
@@ -70,8 +69,8 @@ TermEnergy SphereContactTerm::compute(const Particles& p, ForceTorque& ft,
             // torques conserve angular momentum exactly.
             const Vec3 arm_i = -(r_i - 0.5 * delta) * n_ji;
             const Vec3 arm_j = (p.radius[j] - 0.5 * delta) * n_ji;
-            const Vec3 v_rel = p.velocity[i] + p.angular_velocity[i].cross(arm_i) -
-                               p.velocity[j] - p.angular_velocity[j].cross(arm_j);
+            const Vec3 v_rel = p.velocity[i] + p.angular_velocity[i].cross(arm_i) - p.velocity[j] -
+                               p.angular_velocity[j].cross(arm_j);
             const HertzMindlinPair& pair = pairs_(p.material[i], p.material[j]);
             const HertzMindlinCoefficients c{pair.Y_star,
                                              pair.G_star,

@@ -18,10 +18,11 @@ struct StepContext {
 
 /// Energy bookkeeping a term reports for the state it just evaluated.
 struct TermEnergy {
-    double potential = 0.0;    ///< energy stored in the term (elastic, gravitational) [J]
-    double dissipation = 0.0;  ///< power its dashpots and friction dissipate, >= 0 [W]
-    double external = 0.0;     ///< potential of an external field (gravity) [J]
-    double work = 0.0;  ///< power prescribed motions (moving walls) put into the spheres [W]
+    double potential = 0.0;  ///< energy stored in the term (elastic, gravitational) [J]
+    double dissipation =
+        0.0;                ///< power its dashpots and friction dissipate [W] (see ContactResult)
+    double external = 0.0;  ///< potential of an external field (gravity) [J]
+    double work = 0.0;      ///< power prescribed motions (moving walls) put into the spheres [W]
 
     TermEnergy& operator+=(const TermEnergy& o) {
         potential += o.potential;

@@ -19,7 +19,7 @@ struct MeshTopology {
     std::vector<std::int32_t> edge_triangle_start;            ///< CSR, size edges + 1
     std::vector<std::int32_t> edge_triangles;                 ///< triangles of each edge, ascending
     std::vector<std::int32_t> vertex_triangle_start;          ///< CSR, size vertices + 1
-    std::vector<std::int32_t> vertex_triangles;               ///< triangles of each vertex, ascending
+    std::vector<std::int32_t> vertex_triangles;  ///< triangles of each vertex, ascending
 
     std::int32_t face_feature(std::int32_t t) const { return t; }
     std::int32_t edge_feature(std::int32_t e) const {

@@ -35,8 +35,7 @@ struct Found {
 
 TriangleClosest closest(const TriangleMesh& m, std::int32_t t, const Vec3& x) {
     const auto& tri = m.triangles[t];
-    return closest_point_on_triangle(x, m.vertices[tri[0]], m.vertices[tri[1]],
-                                     m.vertices[tri[2]]);
+    return closest_point_on_triangle(x, m.vertices[tri[0]], m.vertices[tri[1]], m.vertices[tri[2]]);
 }
 
 std::int32_t feature_of(const MeshTopology& topo, const TriangleMesh& m, std::int32_t t,
@@ -156,11 +155,12 @@ TermEnergy MeshWallTerm::compute_wall(Wall& w, std::size_t index, const Particle
                 // An edge or vertex counts once, from its owner, and only when every triangle
                 // that shares it agrees that it holds the closest point.
                 const bool is_vertex = feature >= topo.vertex_feature(0);
-                const std::int32_t id = is_vertex ? feature - topo.vertex_feature(0)
-                                                  : feature - topo.edge_feature(0);
+                const std::int32_t id =
+                    is_vertex ? feature - topo.vertex_feature(0) : feature - topo.edge_feature(0);
                 const std::int32_t owner = is_vertex ? topo.vertex_owner(id) : topo.edge_owner(id);
                 if (owner != t) continue;
-                const auto& start = is_vertex ? topo.vertex_triangle_start : topo.edge_triangle_start;
+                const auto& start =
+                    is_vertex ? topo.vertex_triangle_start : topo.edge_triangle_start;
                 const auto& list = is_vertex ? topo.vertex_triangles : topo.edge_triangles;
                 if (!all_agree(topo, mesh, list.data() + start[id], list.data() + start[id + 1],
                                feature, x))
@@ -220,9 +220,9 @@ TermEnergy MeshWallTerm::compute_wall(Wall& w, std::size_t index, const Particle
         for (int f = 0; f < n_found; ++f) {
             Vec3 xi = match[f] >= 0 ? w.previous[k_prev + match[f]].xi : Vec3::Zero();
             const double delta = r - std::sqrt(found[f].dist2);
-            const WallContactOutcome o = wall_contact(w.pairs[p.material[i]], p, i, delta,
-                                                      normal[f], w.def.motion, ctx.time, xi,
-                                                      ctx.dt, ft);
+            const WallContactOutcome o =
+                wall_contact(w.pairs[p.material[i]], p, i, delta, normal[f], w.def.motion, ctx.time,
+                             xi, ctx.dt, ft);
             w.contacts.push_back(
                 MeshContact{static_cast<std::int32_t>(i), found[f].feature, xi, normal[f]});
             force_on_wall -= o.force_on_sphere;
@@ -241,8 +241,8 @@ std::vector<TimeStepLimit> MeshWallTerm::time_step_limits(const Particles& p) co
     for (const Wall& w : walls_) {
         for (std::size_t i = 0; i < p.size(); ++i) {
             if (p.fixed[i]) continue;
-            const auto c =
-                HertzMindlinCoefficients::from(w.pairs[p.material[i]], p.radius[i], inf, p.mass[i], inf);
+            const auto c = HertzMindlinCoefficients::from(w.pairs[p.material[i]], p.radius[i], inf,
+                                                          p.mass[i], inf);
             keep_smallest(best, hertz_time_step_limits(name(), c, v_impact_));
         }
     }

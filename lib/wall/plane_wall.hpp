@@ -18,10 +18,10 @@ struct PlaneWall {
     Vec3 point;   ///< a point on the plane at t = 0 [m]; a rectangle's centre
     Vec3 normal;  ///< unit normal at t = 0, into the domain (a rectangle is two-sided)
     ContactMaterial material;
-    WallMotion motion{};        ///< prescribed motion; none by default
-    Vec3 axis = Vec3::Zero();   ///< rectangle: unit in-plane direction of the half size half_u
-    double half_u = 0.0;        ///< rectangle half size along axis [m]
-    double half_v = 0.0;        ///< rectangle half size along normal x axis [m]
+    WallMotion motion{};       ///< prescribed motion; none by default
+    Vec3 axis = Vec3::Zero();  ///< rectangle: unit in-plane direction of the half size half_u
+    double half_u = 0.0;       ///< rectangle half size along axis [m]
+    double half_v = 0.0;       ///< rectangle half size along normal x axis [m]
 
     bool bounded() const { return half_u > 0.0 && half_v > 0.0; }
 };

@@ -13,7 +13,15 @@ namespace fiberdem {
 
 /// Where on a triangle (a, b, c) the closest point lies. Edges are numbered by their first
 /// local vertex: edge 0 = ab, edge 1 = bc, edge 2 = ca.
-enum class TriangleRegion : std::uint8_t { face, vertex_a, vertex_b, vertex_c, edge_ab, edge_bc, edge_ca };
+enum class TriangleRegion : std::uint8_t {
+    face,
+    vertex_a,
+    vertex_b,
+    vertex_c,
+    edge_ab,
+    edge_bc,
+    edge_ca
+};
 
 struct TriangleClosest {
     Vec3 q;                 ///< closest point [m]

@@ -48,16 +48,17 @@ TriangleGrid::TriangleGrid(const TriangleMesh& mesh, double reach, std::size_t m
         const Vec3 t_hi = a.cwiseMax(b).cwiseMax(c) + Vec3::Constant(reach);
         std::array<std::size_t, 3> c_lo{}, c_hi{};
         for (int k = 0; k < 3; ++k) {
-            c_lo[k] = static_cast<std::size_t>(std::max(0.0, std::floor((t_lo[k] - lo_[k]) * inv_h_)));
+            c_lo[k] =
+                static_cast<std::size_t>(std::max(0.0, std::floor((t_lo[k] - lo_[k]) * inv_h_)));
             c_hi[k] = std::min(dims_[k] - 1,
                                static_cast<std::size_t>(std::floor((t_hi[k] - lo_[k]) * inv_h_)));
         }
         for (std::size_t iz = c_lo[2]; iz <= c_hi[2]; ++iz)
             for (std::size_t iy = c_lo[1]; iy <= c_hi[1]; ++iy)
                 for (std::size_t ix = c_lo[0]; ix <= c_hi[0]; ++ix) {
-                    const Vec3 centre = lo_ + h * Vec3(static_cast<double>(ix) + 0.5,
-                                                       static_cast<double>(iy) + 0.5,
-                                                       static_cast<double>(iz) + 0.5);
+                    const Vec3 centre =
+                        lo_ + h * Vec3(static_cast<double>(ix) + 0.5, static_cast<double>(iy) + 0.5,
+                                       static_cast<double>(iz) + 0.5);
                     const Vec3 q = closest_point_on_triangle(centre, a, b, c).q;
                     if ((q - centre).squaredNorm() <= limit * limit)
                         entries.emplace_back(

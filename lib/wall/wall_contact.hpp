@@ -15,7 +15,7 @@ namespace fiberdem {
 struct WallContactOutcome {
     Vec3 force_on_sphere = Vec3::Zero();  ///< [N]
     double energy = 0.0;                  ///< elastic energy [J]
-    double dissipation = 0.0;             ///< [W], >= 0
+    double dissipation = 0.0;             ///< [W] (ContactResult::dissipation)
     double work_power = 0.0;              ///< power the moving wall puts in, F . v_wall [W]
 };
 

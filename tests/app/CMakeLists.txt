@@ -22,8 +22,20 @@ target_link_libraries(scene_tests PRIVATE fiberdem_app fiberdem_catch_main fiber
 catch_discover_tests(scene_tests)
 # --- end scene_tests -----------------------------------------------------------------------------
 
+# --- contacts_scene_tests: rectangle and moving walls, [contacts], which contact terms are built
+add_executable(contacts_scene_tests contacts_scene_test.cpp)
+target_link_libraries(contacts_scene_tests PRIVATE fiberdem_app fiberdem_catch_main fiberdem_warnings)
+catch_discover_tests(contacts_scene_tests)
+# --- end contacts_scene_tests --------------------------------------------------------------------
+
 # --- verify_tests: `fiberdem verify` cases, critical-step bisection, stability corners ---------
 add_executable(verify_tests verify_test.cpp)
 target_link_libraries(verify_tests PRIVATE fiberdem_app fiberdem_catch_main fiberdem_warnings)
 catch_discover_tests(verify_tests)
 # --- end verify_tests ----------------------------------------------------------------------------
+
+# --- fiber_source_tests: gmsh fiber sources, placement, copies, mesh walls (app/fiber_source.cpp)
+add_executable(fiber_source_tests fiber_source_test.cpp)
+target_link_libraries(fiber_source_tests PRIVATE fiberdem_app fiberdem_catch_main fiberdem_warnings)
+catch_discover_tests(fiber_source_tests)
+# --- end fiber_source_tests ----------------------------------------------------------------------

@@ -212,6 +212,37 @@ TEST_CASE("gmsh source: a first-order .msh circle becomes a ring through its nod
     std::filesystem::remove_all(dir);
 }
 
+TEST_CASE("gmsh source: four curve entities of one .msh group join into one closed ring") {
+    // kernels_builtin.geo meshed with second-order elements: the four arcs of "ring" are four
+    // curve entities; their end nodes are shared, so the group is one closed loop.
+    const auto dir = scratch();
+    const auto file = dir / "ring.msh";
+    {
+        GmshSession session;
+        session.open(data / "kernels_builtin.geo");
+        gmsh::option::setNumber("Mesh.MeshSizeMax", 2e-3);
+        gmsh::model::mesh::generate(1);
+        gmsh::model::mesh::setOrder(2);
+        gmsh::option::setNumber("Mesh.MshFileVersion", 2.2);
+        gmsh::write(file.string());
+    }
+    const auto fibers = read_gmsh_fibers(file, {{"ring", 1e-3, Fit::length}});
+    REQUIRE(fibers.size() == 1);
+    const SphereChain& ring = fibers[0].chain;
+    CHECK(ring.closed);
+    CHECK(ring.centres.size() == 126);  // 2 pi R / s_0 = 125.66 equal chords, as from the .geo
+    double off_circle = 0.0;
+    for (std::size_t k = 0; k < ring.centres.size(); ++k) {
+        off_circle = std::max(off_circle, std::abs(ring.centres[k].norm() - 0.02));
+        const Vec3& next = ring.centres[(k + 1) % ring.centres.size()];
+        CHECK((next - ring.centres[k]).norm() == Approx(ring.spacing).epsilon(1e-12));
+    }
+    // A quadratic element spanning theta = h / R = 0.1 rad of the circle is off it by up to
+    // ~R theta^4 / 512 = 3.9e-9 m (the polyline through its nodes: R (theta/2)^2 / 8 = 6e-6 m).
+    CHECK(off_circle <= 1e-8);
+    std::filesystem::remove_all(dir);
+}
+
 TEST_CASE("gmsh source: bad input is refused with the file, group and what is wrong") {
     const auto dir = scratch();
     SECTION("a branching mesh names the group and the node") {

@@ -9,6 +9,8 @@ set(FIBERDEM_PY_TESTS
   paraview_gui_test
   forced_dt_test
   verify_cli_test
+  fiber_insertion_test
+  three_point_bending_test
 )
 foreach(t ${FIBERDEM_PY_TESTS})
   add_test(NAME python_${t}

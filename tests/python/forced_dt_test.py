@@ -63,9 +63,9 @@ def test(exe, source):
         check(m is not None, f"no governing limit in the dry run:\n{out}")
         dt_c = float(m.group(1))
 
-        # Forced dt = 3 dt_c: caught while running.
+        # Forced dt = 3 dt_c, every step written: caught while running, within a few steps.
         dt = 3.0 * dt_c
-        write_scene(tmp, dt, 2000 * dt, 5 * dt)
+        write_scene(tmp, dt, 2000 * dt, dt)
         result = tmp / "forced"
         code, _, err = run(exe, "run", tmp / "scene.toml", "--out", result, "-q")
         check(code == 3, f"exit {code}, expected 3 (diverged); stderr:\n{err}")

@@ -23,11 +23,11 @@ def test(exe, source):
               f"cases {cases}")
         for name in cases:
             rungs = [r for r in rows if r["case"] == name]
-            check(len(rungs) == 3, f"{name}: {len(rungs)} rungs")
+            check(len(rungs) == 4, f"{name}: {len(rungs)} rungs")
             fractions = [float(r["fraction"]) for r in rungs]
-            check(fractions == [0.25, 0.125, 0.0625], f"{name}: ladder {fractions}")
+            check(fractions == [0.5, 0.25, 0.125, 0.0625], f"{name}: ladder {fractions}")
             steps = [int(r["steps"]) for r in rungs]
-            check(steps[1] == 2 * steps[0] and steps[2] == 2 * steps[1], f"{name}: steps {steps}")
+            check(all(b == 2 * a for a, b in zip(steps, steps[1:])), f"{name}: steps {steps}")
             fine = rungs[-1]
             error, tol, order = float(fine["error"]), float(fine["tolerance"]), float(fine["order"])
             check(0 < error <= tol, f"{name}: error {error} above tolerance {tol}")

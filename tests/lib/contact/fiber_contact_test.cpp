@@ -27,8 +27,8 @@ double largest_non_bonded_overlap(const Particles& p) {
     double worst = 0.0;
     for (std::size_t i = 0; i < p.size(); ++i)
         for (std::size_t j = i + 2; j < p.size(); ++j)
-            worst = std::max(worst,
-                             p.radius[i] + p.radius[j] - (p.position[i] - p.position[j]).norm());
+            worst =
+                std::max(worst, p.radius[i] + p.radius[j] - (p.position[i] - p.position[j]).norm());
     return worst;
 }
 
@@ -102,9 +102,10 @@ TEST_CASE("fiber contacts: a coiled fiber pressed together does not pass through
     CHECK(without.worst_overlap > 0.3 * r);
 }
 
-TEST_CASE("fiber contacts: a pile of 200 fibers dropped into a box settles with every overlap "
-          "below 1 % of the radius",
-          "[contact][fiber][pile]") {
+TEST_CASE(
+    "fiber contacts: a pile of 200 fibers dropped into a box settles with every overlap "
+    "below 1 % of the radius",
+    "[contact][fiber][pile]") {
     // 200 straight fibers of 4 spheres (r = 0.5 mm, touching), in 6 crossed layers, fall up to
     // 7 mm into a 20 mm square box of planes and come to rest. E = 5e6 Pa keeps the step large
     // while the static Hertz overlap under the pile's weight stays well below 1 % of r (about
@@ -129,26 +130,27 @@ TEST_CASE("fiber contacts: a pile of 200 fibers dropped into a box settles with 
                     const double s = along + k * spacing;
                     const Vec3 x = along_x ? Vec3(s, across, z) : Vec3(across, s, z);
                     p.add(x, r, 1000.0, fiber, 0);
-                    p.orientation.back() = test::frame_with_x(along_x ? Vec3::UnitX() : Vec3::UnitY());
+                    p.orientation.back() =
+                        test::frame_with_x(along_x ? Vec3::UnitX() : Vec3::UnitY());
                 }
-                REQUIRE_FALSE(create_fiber_bonds(p, {fm}, {first, 4, false, 1.1 * spacing, false},
-                                                 bonds));
+                REQUIRE_FALSE(
+                    create_fiber_bonds(p, {fm}, {first, 4, false, 1.1 * spacing, false}, bonds));
                 ++fiber;
             }
     }
     REQUIRE(p.size() == 800);
-    std::vector<PlaneWall> box{PlaneWall{Vec3::Zero(), Vec3::UnitZ(), cm},
-                               PlaneWall{Vec3::Zero(), Vec3::UnitX(), cm},
-                               PlaneWall{Vec3::Zero(), Vec3::UnitY(), cm},
-                               PlaneWall{Vec3(L, L, 0.0), -Vec3::UnitX(), cm},
-                               PlaneWall{Vec3(L, L, 0.0), -Vec3::UnitY(), cm}};
+    std::vector<PlaneWall> box{
+        PlaneWall{Vec3::Zero(), Vec3::UnitZ(), cm}, PlaneWall{Vec3::Zero(), Vec3::UnitX(), cm},
+        PlaneWall{Vec3::Zero(), Vec3::UnitY(), cm}, PlaneWall{Vec3(L, L, 0.0), -Vec3::UnitX(), cm},
+        PlaneWall{Vec3(L, L, 0.0), -Vec3::UnitY(), cm}};
     const double v_impact = std::sqrt(2.0 * 9.81 * 0.008);
     std::vector<std::unique_ptr<ForceTerm>> terms;
     terms.push_back(make_bond_term(bonds, true, true));
     terms.push_back(std::make_unique<GravityTerm>(Vec3(0.0, 0.0, -9.81)));
     terms.push_back(std::make_unique<SphereContactTerm>(std::vector<ContactMaterial>{cm}, &bonds,
                                                         0.5 * r, v_impact));
-    terms.push_back(std::make_unique<PlaneWallTerm>(box, std::vector<ContactMaterial>{cm}, v_impact));
+    terms.push_back(
+        std::make_unique<PlaneWallTerm>(box, std::vector<ContactMaterial>{cm}, v_impact));
     terms.push_back(std::make_unique<ViscousDampingTerm>(20.0));
     std::vector<TimeStepLimit> limits;
     for (const auto& t : terms) {
@@ -179,9 +181,9 @@ TEST_CASE("fiber contacts: a pile of 200 fibers dropped into a box settles with 
                                p.position[i].x() + r - L, p.position[i].y() + r - L});
     }
     const double worst = std::max(contacts->max_overlap(), worst_wall);
-    std::cout << "[measured] pile of 200 fibers (800 spheres), dt " << dt << " s, "
-              << sim.steps() << " steps, " << contacts->neighbor_list().builds()
-              << " list builds, " << contacts->contact_count() << " contacts at rest: largest "
+    std::cout << "[measured] pile of 200 fibers (800 spheres), dt " << dt << " s, " << sim.steps()
+              << " steps, " << contacts->neighbor_list().builds() << " list builds, "
+              << contacts->contact_count() << " contacts at rest: largest "
               << "overlap " << worst / r << " r (sphere-sphere " << contacts->max_overlap() / r
               << " r, wall " << worst_wall / r << " r; " << worst_during / r
               << " r during the fall), pile height " << (top + r) * 1e3 << " mm, kinetic "

@@ -3,11 +3,11 @@
 
 #include "lib/contact/hertz_mindlin.hpp"
 
-#include "lib/contact/hertz_restitution.hpp"
-
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <limits>
+
+#include "lib/contact/hertz_restitution.hpp"
 
 using namespace fiberdem;
 
@@ -131,7 +131,12 @@ TEST_CASE("hertz mindlin: tangential spring with history and the Coulomb cap",
         CHECK(F_t.norm() == Approx(c.mu * F_n).epsilon(round_off));
         CHECK(F_t.normalized().dot(-v_t.normalized()) == Approx(1.0).epsilon(round_off));
         CHECK((-k_t * xi - F_t).norm() <= round_off * F_t.norm());
-        CHECK(r.dissipation == Approx(-F_t.dot(v_t)).epsilon(round_off));
+        // Dissipated: the friction power less the rate of the spring's energy, which the
+        // reset from |xi| = 1e-5 m to mu F_n / k_t released within the step.
+        const double U_before = 0.5 * k_t * 1e-5 * 1e-5;
+        const double U_after = 0.5 * sqr(c.mu * F_n) / k_t;
+        CHECK(r.dissipation ==
+              Approx(-F_t.dot(v_t) - (U_after - U_before) / dt).epsilon(round_off));
     }
     SECTION("the history is turned onto the current tangent plane, keeping its length") {
         // Short enough to stick: k_t |xi| well below mu k_n delta.

@@ -22,8 +22,8 @@ using namespace fiberdem;
 
 namespace {
 
-constexpr double r_a = 1.0e-3, r_b = 1.5e-3;        // [m]
-constexpr double rho_a = 2500.0, rho_b = 1200.0;    // [kg/m^3]
+constexpr double r_a = 1.0e-3, r_b = 1.5e-3;      // [m]
+constexpr double rho_a = 2500.0, rho_b = 1200.0;  // [kg/m^3]
 ContactMaterial material(double e, double mu = 0.5) { return ContactMaterial{1.0e7, 0.3, e, mu}; }
 const double Y_star = 1.0 / (2.0 * (1.0 - 0.3 * 0.3) / 1.0e7);
 
@@ -227,13 +227,14 @@ TEST_CASE("sphere contacts: the tangential history survives neighbour-list rebui
         sim_p.step();
         sim_q.step();
         for (std::size_t k = 0; k < p.size(); ++k) {
-            max_diff = std::max(max_diff, (sim_p.forces().force[k] - sim_q.forces().force[k]).norm());
+            max_diff =
+                std::max(max_diff, (sim_p.forces().force[k] - sim_q.forces().force[k]).norm());
             max_force = std::max(max_force, sim_q.forces().force[k].norm());
         }
     }
-    std::cout << "[measured] history across rebuilds: " << often->neighbor_list().builds()
-              << " vs " << never->neighbor_list().builds() << " builds, max force difference "
-              << max_diff << " N of " << max_force << " N\n";
+    std::cout << "[measured] history across rebuilds: " << often->neighbor_list().builds() << " vs "
+              << never->neighbor_list().builds() << " builds, max force difference " << max_diff
+              << " N of " << max_force << " N\n";
     CHECK(often->neighbor_list().builds() > 50);
     CHECK(never->neighbor_list().builds() == 1);
     CHECK(max_force > 0.0);

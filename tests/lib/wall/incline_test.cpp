@@ -26,11 +26,11 @@ const ContactMaterial material{1.0e7, 0.3, 0.5, mu};
 const double Y_star = 1.0 / (2.0 * (1.0 - 0.3 * 0.3) / 1.0e7);
 
 struct Slope {
-    double x0 = 0.0;      // position at the start [m]
-    double x1 = 0.0;      // at t1
-    double v1 = 0.0;      // downhill speed at t1 [m/s]
-    double v2 = 0.0;      // at t2
-    double x2 = 0.0;      // position at t2 [m]
+    double x0 = 0.0;  // position at the start [m]
+    double x1 = 0.0;  // at t1
+    double v1 = 0.0;  // downhill speed at t1 [m/s]
+    double v2 = 0.0;  // at t2
+    double x2 = 0.0;  // position at t2 [m]
     double t1 = 0.0, t2 = 0.0;
     double acceleration() const { return (v2 - v1) / (t2 - t1); }
 };
@@ -49,7 +49,8 @@ Slope run_on_slope(double angle, bool rotation_locked, double t1, double t2) {
     if (rotation_locked) p.inertia[0] = 1e30;
 
     std::vector<std::unique_ptr<ForceTerm>> terms;
-    terms.push_back(std::make_unique<GravityTerm>(g * Vec3(std::sin(angle), 0.0, -std::cos(angle))));
+    terms.push_back(
+        std::make_unique<GravityTerm>(g * Vec3(std::sin(angle), 0.0, -std::cos(angle))));
     terms.push_back(std::make_unique<PlaneWallTerm>(
         std::vector<PlaneWall>{PlaneWall{Vec3::Zero(), Vec3::UnitZ(), material}},
         std::vector<ContactMaterial>{material}, 0.01));
@@ -81,14 +82,13 @@ TEST_CASE("incline: a sphere that cannot roll sticks when tan(angle) < mu",
         // sliding with even a tenth of g (sin - 0) would take it 1e-3 m.
         const double m = density * 4.0 / 3.0 * pi * radius * radius * radius;
         const double G_star = 1.0 / (2.0 * 2.0 * (2.0 - 0.3) * (1.0 + 0.3) / 1.0e7);
-        const double delta = std::pow(
-            3.0 * m * g * std::cos(angle) / (4.0 * Y_star * std::sqrt(radius)), 2.0 / 3.0);
+        const double delta =
+            std::pow(3.0 * m * g * std::cos(angle) / (4.0 * Y_star * std::sqrt(radius)), 2.0 / 3.0);
         const double k_t = 8.0 * G_star * std::sqrt(radius * delta);
         const double creep = m * g * std::sin(angle) / k_t;
-        std::cout << "[measured] incline tan = " << tan_angle / mu
-                  << " mu, rotation locked: moved " << s.x2 - s.x0 << " m in all (spring stretch "
-                  << creep << " m), " << s.x2 - s.x1 << " m between t1 and t2, speed " << s.v2
-                  << " m/s\n";
+        std::cout << "[measured] incline tan = " << tan_angle / mu << " mu, rotation locked: moved "
+                  << s.x2 - s.x0 << " m in all (spring stretch " << creep << " m), " << s.x2 - s.x1
+                  << " m between t1 and t2, speed " << s.v2 << " m/s\n";
         CHECK(std::abs(s.x2 - s.x1) <= 1e-9 * creep);
         CHECK(std::abs(s.v2) <= 1e-9 * g * s.t2);
         // Without the slip of the overshoot, it moved exactly the spring's stretch.
@@ -105,8 +105,9 @@ TEST_CASE("incline: a sphere that cannot roll slides with g (sin - mu cos) when 
         const double angle = std::atan(tan_angle);
         const Slope s = run_on_slope(angle, true, 0.02, 0.06);
         const double expected = g * (std::sin(angle) - mu * std::cos(angle));
-        std::cout << "[measured] incline tan = " << tan_angle / mu << " mu, rotation locked: a = "
-                  << s.acceleration() << " m/s^2, g (sin - mu cos) = " << expected << "\n";
+        std::cout << "[measured] incline tan = " << tan_angle / mu
+                  << " mu, rotation locked: a = " << s.acceleration()
+                  << " m/s^2, g (sin - mu cos) = " << expected << "\n";
         CHECK(s.acceleration() == Approx(expected).epsilon(acceleration_tol));
     }
 }

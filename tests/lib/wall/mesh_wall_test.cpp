@@ -54,18 +54,19 @@ TriangleMesh box_mesh(const Vec3& lo, const Vec3& hi, bool outward) {
     const Vec3 s = hi - lo;
     // Each face: origin corner and two edge vectors whose cross product points outwards.
     const std::vector<std::array<Vec3, 3>> faces = {
-        {lo, Vec3(0, s.y(), 0), Vec3(s.x(), 0, 0)},                       // z = lo, -z
+        {lo, Vec3(0, s.y(), 0), Vec3(s.x(), 0, 0)},                            // z = lo, -z
         {Vec3(lo.x(), lo.y(), hi.z()), Vec3(s.x(), 0, 0), Vec3(0, s.y(), 0)},  // z = hi, +z
-        {lo, Vec3(s.x(), 0, 0), Vec3(0, 0, s.z())},                       // y = lo, -y
+        {lo, Vec3(s.x(), 0, 0), Vec3(0, 0, s.z())},                            // y = lo, -y
         {Vec3(lo.x(), hi.y(), lo.z()), Vec3(0, 0, s.z()), Vec3(s.x(), 0, 0)},  // y = hi, +y
-        {lo, Vec3(0, 0, s.z()), Vec3(0, s.y(), 0)},                       // x = lo, -x
+        {lo, Vec3(0, 0, s.z()), Vec3(0, s.y(), 0)},                            // x = lo, -x
         {Vec3(hi.x(), lo.y(), lo.z()), Vec3(0, s.y(), 0), Vec3(0, 0, s.z())},  // x = hi, +x
     };
     for (const auto& f : faces) {
         // 3 x 3 vertices per face; shared vertices are merged below.
         const int base = static_cast<int>(m.vertices.size());
         for (int j = 0; j <= 2; ++j)
-            for (int i = 0; i <= 2; ++i) m.vertices.push_back(f[0] + 0.5 * i * f[1] + 0.5 * j * f[2]);
+            for (int i = 0; i <= 2; ++i)
+                m.vertices.push_back(f[0] + 0.5 * i * f[1] + 0.5 * j * f[2]);
         for (int j = 0; j < 2; ++j)
             for (int i = 0; i < 2; ++i) {
                 const int a = base + j * 3 + i, b = a + 1, c = a + 4, d = a + 3;
@@ -207,9 +208,10 @@ TEST_CASE("triangle closest point: no point of the triangle is closer, and the r
     }
 }
 
-TEST_CASE("mesh wall: a sphere hitting a triangulated plane at a face, an edge and a vertex "
-          "rebounds exactly like on the analytic plane",
-          "[wall][mesh][contact]") {
+TEST_CASE(
+    "mesh wall: a sphere hitting a triangulated plane at a face, an edge and a vertex "
+    "rebounds exactly like on the analytic plane",
+    "[wall][mesh][contact]") {
     // The same contact formula on the same plane: forces agree to the round-off of the closest
     // point (1e-15 relative per step), accumulated over the contact: 1e-9 is the issue's bound.
     constexpr double history_tol = 1e-9;
@@ -241,11 +243,11 @@ TEST_CASE("mesh wall: a sphere hitting a triangulated plane at a face, an edge a
             const Vec3 x0 = c.point + (radius + 1.3e-7) * n;  // not a whole number of steps away
             const Vec3 vel = -v_in * n + (oblique ? Vec3(5.0 * u + 3.0 * v) : Vec3::Zero());
             const Vec3 omega = oblique ? Vec3(2000.0 * u - 1000.0 * n) : Vec3::Zero();
-            const History plane = impact(
-                std::make_unique<PlaneWallTerm>(
-                    std::vector<PlaneWall>{PlaneWall{c.point, n, material}},
-                    std::vector<ContactMaterial>{material}, 1.0),
-                x0, vel, omega, dt, 2000);
+            const History plane =
+                impact(std::make_unique<PlaneWallTerm>(
+                           std::vector<PlaneWall>{PlaneWall{c.point, n, material}},
+                           std::vector<ContactMaterial>{material}, 1.0),
+                       x0, vel, omega, dt, 2000);
             const History tri = impact(mesh_term(mesh), x0, vel, omega, dt, 2000);
             double F_max = 0.0, err = 0.0;
             for (std::size_t s = 0; s < plane.force.size(); ++s) {
@@ -340,8 +342,7 @@ TEST_CASE("mesh wall: in a concave corner of a box the sphere touches each of th
     ft.reset(1);
     term->compute(q, ft, StepContext{0.0, 0.0});
     CHECK(term->contacts(0).size() == 2);
-    CHECK((ft.force[0] - Vec3(hertz(0.1 * radius), hertz(0.2 * radius), 0.0)).norm() <=
-          1e-12 * F);
+    CHECK((ft.force[0] - Vec3(hertz(0.1 * radius), hertz(0.2 * radius), 0.0)).norm() <= 1e-12 * F);
 }
 
 TEST_CASE("mesh wall: a rotating mesh acts as the static mesh at its current pose",

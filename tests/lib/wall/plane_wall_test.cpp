@@ -101,8 +101,8 @@ TEST_CASE("plane wall: a normal impact rebounds with e = 0.3, 0.5, 0.9 within 1 
         CHECK(m.restitution == Approx(e).epsilon(restitution_tol));
         // The duration (overlap > 0, including the coasting after the force has dropped to
         // zero) is the calibration ODE's, in units of t_c / 3.2181.
-        const double ode = hertz_impact(hertz_beta_for_restitution(e)).duration * t_c /
-                           hertz_undamped_duration();
+        const double ode =
+            hertz_impact(hertz_beta_for_restitution(e)).duration * t_c / hertz_undamped_duration();
         CHECK(m.duration == Approx(ode).epsilon(1e-3));
     }
 }
@@ -127,6 +127,34 @@ TEST_CASE("plane wall: an elastic impact lasts the Hertz contact time within 2 %
               << m.restitution << "\n";
     CHECK(m.duration == Approx(t_c).epsilon(duration_tol));
     CHECK(m.restitution == Approx(1.0).epsilon(1e-4));
+}
+
+TEST_CASE("plane wall: an oblique, spinning impact with friction keeps the energy balance",
+          "[wall][contact][energy]") {
+    // The sphere slides, then sticks and rolls off: kinetic + elastic + dissipated stays equal
+    // to the initial kinetic energy to the integration error, first order in dt here (the
+    // stick-slip switch and the history increment are): 4.6e-5 at t_c / 2000, 1.8e-4 at
+    // t_c / 500.
+    constexpr double balance_tol = 1e-4;
+    const Vec3 v0(0.6, -0.2, -0.5), omega0(0.0, 300.0, 800.0);
+    Particles p = one_sphere(Vec3(0.0, 0.0, radius + 1.3e-7), v0);
+    p.angular_velocity[0] = omega0;
+    const double E_0 =
+        0.5 * p.mass[0] * v0.squaredNorm() + 0.5 * p.inertia[0] * omega0.squaredNorm();
+    std::vector<std::unique_ptr<ForceTerm>> terms;
+    terms.push_back(floor_term(Vec3::UnitZ(), 1.0, 0.5));
+    const double t_c = test::hertz_contact_time(p.mass[0], radius, Y_star, 0.5);
+    Simulation sim(p, std::move(terms), t_c / 2000.0, 0.0);
+    double worst = 0.0;
+    while (sim.time() < 2.0 * t_c) {
+        sim.step();
+        worst = std::max(worst, std::abs(sim.energy().total() - E_0));
+    }
+    std::cout << "[measured] oblique impact with friction: energy balance error " << worst / E_0
+              << " of the kinetic energy, " << sim.energy().dissipated / E_0 << " dissipated\n";
+    CHECK(p.velocity[0].z() > 0.0);
+    CHECK(sim.energy().dissipated > 0.2 * E_0);
+    CHECK(worst <= balance_tol * E_0);
 }
 
 TEST_CASE("plane wall: a sphere at rest under gravity settles at the Hertz static overlap",
@@ -246,24 +274,25 @@ TEST_CASE("moving wall: a plunger at speed u bounces a resting sphere off at (1 
     CHECK(eb.kinetic == Approx(eb.work - eb.dissipated).epsilon(1e-5));
 }
 
-TEST_CASE("moving wall: a rotating wall acts as the static wall at its current pose with its "
-          "point velocity",
-          "[wall][contact][moving]") {
+TEST_CASE(
+    "moving wall: a rotating wall acts as the static wall at its current pose with its "
+    "point velocity",
+    "[wall][contact][moving]") {
     // Round-off of the pose (a rotation by |omega| t) and of the force: 1e-12.
     constexpr double round_off = 1e-12;
     WallMotion motion;
     motion.angular_velocity = Vec3(0.3, -1.0, 2.0);  // [rad/s]
     motion.velocity = Vec3(0.01, 0.02, -0.03);       // [m/s]
     motion.centre = Vec3(0.002, 0.001, -0.003);      // [m]
-    const double t = 0.37;                            // [s]
+    const double t = 0.37;                           // [s]
     const ContactMaterial m = material(0.5);
     const Vec3 centre(0.0, 0.0, 0.0), normal = Vec3::UnitZ(), axis = Vec3::UnitX();
     auto rotating = wall_term(rectangle_wall(centre, normal, axis, 0.01, 0.01, m, motion), m, 1.0);
 
     // The pose at t by hand: x(t) = R (x_0 - c) + c + v t.
-    const Mat3 R = Eigen::AngleAxisd(t * motion.angular_velocity.norm(),
-                                     motion.angular_velocity.normalized())
-                       .toRotationMatrix();
+    const Mat3 R =
+        Eigen::AngleAxisd(t * motion.angular_velocity.norm(), motion.angular_velocity.normalized())
+            .toRotationMatrix();
     const Vec3 centre_t = R * (centre - motion.centre) + motion.centre + t * motion.velocity;
     const Vec3 normal_t = R * normal;
     const Vec3 axis_t = R * axis;
@@ -283,8 +312,8 @@ TEST_CASE("moving wall: a rotating wall acts as the static wall at its current p
     // The static wall at the pose, hit by the sphere's velocity relative to the wall point under
     // the contact point (0.9 r below the centre along the normal).
     const Vec3 c = x - (radius - 0.1 * radius) * normal_t;
-    const Vec3 v_wall = motion.velocity + motion.angular_velocity.cross(c - motion.centre -
-                                                                        t * motion.velocity);
+    const Vec3 v_wall =
+        motion.velocity + motion.angular_velocity.cross(c - motion.centre - t * motion.velocity);
     auto fixed = wall_term(rectangle_wall(centre_t, normal_t, axis_t, 0.01, 0.01, m), m, 1.0);
     const auto [F_ref, T_ref] = force(*fixed, v - v_wall, 0.0);
     REQUIRE(F_ref.norm() > 0.0);
