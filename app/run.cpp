@@ -178,9 +178,7 @@ nlohmann::json scene_json(const Scene& s) {
                                   {"groups", w.groups},
                                   {"flip_normals", w.flip_normals},
                                   {"material", s.materials[w.material].name}});
-            continue;
-        }
-        if (w.type == WallSpec::Type::rectangle) {
+        } else if (w.type == WallSpec::Type::rectangle) {
             j["walls"].push_back({{"type", "rectangle"},
                                   {"centre", {w.point.x(), w.point.y(), w.point.z()}},
                                   {"normal", {w.normal.x(), w.normal.y(), w.normal.z()}},
