@@ -30,6 +30,12 @@ int main_cli(int argc, char** argv) {
         ->add_option("--duration", duration, "simulated time [s] (overrides simulation.duration)")
         ->check(CLI::PositiveNumber);
     run_cmd->add_flag("--quiet,-q", quiet, "no progress line");
+    int threads = 0;
+    run_cmd->add_option("--threads,-j", threads, "threads of the time loop (default: all cores)")
+        ->check(CLI::PositiveNumber);
+    run_cmd->add_flag("--profile", run.profile,
+                      "time each part of the step (bonds, contacts, walls, neighbour search, "
+                      "integration, output) and print the shares");
 
     VerifyOptions verify;
     std::string verify_out;
@@ -58,6 +64,7 @@ int main_cli(int argc, char** argv) {
         if (steps > 0) run.steps = steps;
         if (duration > 0) run.duration = duration;
         run.progress = !quiet;
+        if (threads > 0) run.threads = threads;
         try {
             return static_cast<int>(run_scene(run));
         } catch (const std::exception& e) {

@@ -16,6 +16,7 @@
 #include "app/output/wall_mesh.hpp"
 #include "lib/bond/bond_term.hpp"
 #include "lib/contact/sphere_contact_term.hpp"
+#include "lib/parallel.hpp"
 #include "lib/simulation.hpp"
 
 namespace fiberdem::app {
@@ -85,6 +86,7 @@ class ContactObservers {
         }
     }
     std::size_t sphere_contacts() const { return spheres_ ? spheres_->contact_count() : 0; }
+    const SphereContactTerm* sphere_term() const { return spheres_; }
     std::size_t wall_contacts() const {
         std::size_t n = 0;
         if (planes_)
@@ -274,6 +276,82 @@ void print_pipeline(std::ostream& os, const Scene& scene, const Model& model, co
        << ", " << steps << " steps\n";
 }
 
+// The performance block of run.json (bench/README.md): throughput, work counts and, with
+// --profile, the loop time of each part of the step.
+nlohmann::json performance_json(const Simulation& sim, const Model& model, const RunOptions& opt,
+                                double loop_seconds, double output_seconds, double bond_updates,
+                                double contact_updates, double wall_contact_updates,
+                                const ContactObservers& contacts) {
+    const double sphere_steps =
+        static_cast<double>(model.particles.size()) * static_cast<double>(sim.steps());
+    nlohmann::json j = {
+        {"threads", thread_count()},
+        {"loop_s", loop_seconds},
+        {"steps", sim.steps()},
+        {"spheres", model.particles.size()},
+        {"bonds", model.bonds.count_intact()},
+        {"sphere_steps_per_s", loop_seconds > 0 ? sphere_steps / loop_seconds : 0.0},
+        {"bond_updates", bond_updates},
+        {"contacts_end", contacts.sphere_contacts()},
+        {"wall_contacts_end", contacts.wall_contacts()},
+        {"neighbor_builds",
+         contacts.sphere_term() ? contacts.sphere_term()->neighbor_list().builds() : 0},
+        {"neighbor_pairs_end",
+         contacts.sphere_term() ? contacts.sphere_term()->neighbor_list().pair_count() : 0}};
+    if (!opt.profile) return j;
+    j["contact_updates"] = contact_updates;
+    j["wall_contact_updates"] = wall_contact_updates;
+    const Simulation::Profile& prof = sim.profile();
+    double bonds = 0.0, spheres = 0.0, walls = 0.0, neighbours = 0.0, other = 0.0;
+    for (std::size_t k = 0; k < sim.terms().size(); ++k) {
+        const ForceTerm* t = sim.terms()[k].get();
+        const double x = prof.term_seconds[k];
+        if (dynamic_cast<const SphereContactTerm*>(t) != nullptr) {
+            neighbours += contacts.sphere_term()->rebuild_seconds();
+            spheres += x - contacts.sphere_term()->rebuild_seconds();
+        } else if (t->name() == "cohesion fiber bonds") {
+            bonds += x;
+        } else if (dynamic_cast<const PlaneWallTerm*>(t) != nullptr ||
+                   dynamic_cast<const MeshWallTerm*>(t) != nullptr) {
+            walls += x;
+        } else {
+            other += x;  // gravity, viscous damping
+        }
+    }
+    const double accounted =
+        bonds + spheres + walls + neighbours + prof.integration_seconds + output_seconds;
+    other += std::max(0.0, loop_seconds - accounted);  // energy check, loop, progress
+    j["profile_s"] = {{"bonds", bonds},
+                      {"contacts", spheres},
+                      {"walls", walls},
+                      {"neighbour search", neighbours},
+                      {"integration", prof.integration_seconds},
+                      {"output", output_seconds},
+                      {"other", other}};
+    if (bond_updates > 0) j["ns_per_bond_update"] = 1e9 * bonds / bond_updates;
+    if (contact_updates > 0) j["ns_per_contact"] = 1e9 * spheres / contact_updates;
+    if (wall_contact_updates > 0) j["ns_per_wall_contact"] = 1e9 * walls / wall_contact_updates;
+    return j;
+}
+
+void print_profile(std::ostream& os, const nlohmann::json& perf) {
+    const double loop = perf["loop_s"].get<double>();
+    os << "profile   " << fmt(loop) << " s loop on " << perf["threads"].get<int>() << " thread(s), "
+       << fmt(perf["sphere_steps_per_s"].get<double>()) << " sphere-steps/s\n";
+    for (const auto& [part, seconds] : perf["profile_s"].items()) {
+        const double x = seconds.get<double>();
+        char line[160];
+        std::snprintf(line, sizeof line, "  %-17s %9.4f s  %5.1f %%", part.c_str(), x,
+                      loop > 0 ? 100.0 * x / loop : 0.0);
+        os << line;
+        if (part == "bonds" && perf.contains("ns_per_bond_update"))
+            os << "  " << fmt(perf["ns_per_bond_update"].get<double>()) << " ns per bond update";
+        if (part == "contacts" && perf.contains("ns_per_contact"))
+            os << "  " << fmt(perf["ns_per_contact"].get<double>()) << " ns per contact";
+        os << "\n";
+    }
+}
+
 }  // namespace
 
 RunStatus run_scene(const RunOptions& opt) {
@@ -314,6 +392,7 @@ RunStatus run_scene(const RunOptions& opt) {
                            ? *opt.steps
                            : static_cast<long>(std::ceil(scene.simulation.duration / dt - 1e-9));
 
+    set_thread_count(opt.threads.value_or(available_cores()));
     Simulation sim(model.particles, std::move(terms), dt, energy_floor(scene, model));
     if (opt.dry_run) {
         print_pipeline(std::cout, scene, model, sim, limits, dt, steps);
@@ -411,12 +490,24 @@ RunStatus run_scene(const RunOptions& opt) {
     const long output_every =
         interval > 0 ? std::max(1L, std::lround(interval / dt)) : std::numeric_limits<long>::max();
     Progress progress(opt.progress, steps);
+    if (opt.profile) sim.enable_profile();
+    // Work counters for the performance report: bond and contact evaluations over the run.
+    double bond_updates = 0.0, contact_updates = 0.0, wall_contact_updates = 0.0;
+    std::size_t intact = model.bonds.count_intact();
+    const double output_seconds_before_loop = output_seconds;
     const auto t_loop = Clock::now();
     RunStatus status = RunStatus::completed;
     std::string failure;
     long last_output_step = 0;
     for (long s = 1; s <= steps; ++s) {
+        bond_updates += static_cast<double>(intact);  // the bonds intact when the step begins
         sim.step();
+        // Bonds break seldom: a count every 64 steps keeps bond_updates exact to that lag.
+        if (s % 64 == 0) intact = model.bonds.count_intact();
+        if (opt.profile) {
+            contact_updates += static_cast<double>(contact_terms.sphere_contacts());
+            wall_contact_updates += static_cast<double>(contact_terms.wall_contacts());
+        }
         if (sim.divergence()) {
             std::ostringstream m;
             m << "step " << s << " (t = " << fmt(sim.time(), 6) << " s): " << *sim.divergence()
@@ -453,7 +544,11 @@ RunStatus run_scene(const RunOptions& opt) {
                           loop_seconds > 0 ? static_cast<double>(model.particles.size()) *
                                                  static_cast<double>(sim.steps()) / loop_seconds
                                            : 0.0}};
+    info["performance"] =
+        performance_json(sim, model, opt, loop_seconds, output_seconds - output_seconds_before_loop,
+                         bond_updates, contact_updates, wall_contact_updates, contact_terms);
     write_json(dir / "run.json", info);
+    if (opt.profile) print_profile(std::cerr, info["performance"]);
 
     fs::remove_all(final_dir, ec);
     fs::rename(dir, final_dir);

@@ -13,6 +13,8 @@ struct RunOptions {
     std::optional<long> steps;       ///< overrides simulation.duration
     std::optional<double> duration;  ///< overrides simulation.duration [s]
     bool progress = true;            ///< progress line on stderr when it is a terminal
+    std::optional<int> threads;      ///< threads of the time loop (default: all cores)
+    bool profile = false;            ///< time each part of the step and report the shares
 };
 
 /// Exit status of a run.

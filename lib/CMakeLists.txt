@@ -1,10 +1,12 @@
-# The engine: pure physics, Eigen only. Including VTK, gmsh or TOML here fails to build.
+# The engine: pure physics, Eigen only (and the compiler's OpenMP for threads). Including VTK, gmsh or TOML here fails to build.
 add_library(fiberdem_lib STATIC
   bond/bond_coefficients.cpp
   bond/cohesion_fiber_bond.cpp
   bond/bond_creation.cpp
   bond/bond_term.cpp
   bond/bond_time_step.cpp
+  bond/bond_schedule.cpp
+  state/bonds.cpp
   contact/hertz_mindlin.cpp
   contact/hertz_restitution.cpp
   contact/hertz_time_step.cpp
@@ -17,7 +19,12 @@ add_library(fiberdem_lib STATIC
   force/gravity.cpp
   force/viscous_damping.cpp
   integrate/velocity_verlet.cpp
+  parallel.cpp
   simulation.cpp
 )
 target_include_directories(fiberdem_lib PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(fiberdem_lib PUBLIC Eigen3::Eigen PRIVATE fiberdem_warnings)
+# OpenMP is the compiler's, not a library dependency: lib/parallel.hpp is its only user.
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+target_link_libraries(fiberdem_lib PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX PRIVATE fiberdem_warnings)
+# sqrt need not set errno: lets the compiler vectorise it (lib/simd/lanes.hpp).
+target_compile_options(fiberdem_lib PRIVATE -fno-math-errno)

@@ -1,7 +1,10 @@
 #include "lib/simulation.hpp"
 
+#include <chrono>
 #include <cmath>
 #include <sstream>
+
+#include "lib/parallel.hpp"
 
 namespace fiberdem {
 
@@ -31,20 +34,50 @@ Simulation::Simulation(Particles& p, std::vector<std::unique_ptr<ForceTerm>> ter
     initial_external_ = energy_.external;
 }
 
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds(Clock::time_point from, Clock::time_point to) {
+    return std::chrono::duration<double>(to - from).count();
+}
+
+}  // namespace
+
 TermEnergy Simulation::evaluate_forces(double dt) {
-    ft_.reset(p_.size());
+    auto t = profiling_ ? Clock::now() : Clock::time_point{};
+    // The accumulators start at zero: kick_drift zeroes them once it has used the old forces
+    // (which saves a pass over the spheres), and a new size starts from zero.
+    const std::size_t n = p_.size();
+    if (ft_.force.size() != n) ft_.reset(n);
     TermEnergy sum;
     const StepContext ctx{time_, dt};
-    for (auto& term : terms_) sum += term->compute(p_, ft_, ctx);
+    if (!profiling_) {
+        for (auto& term : terms_) sum += term->compute(p_, ft_, ctx);
+        return sum;
+    }
+    auto now = Clock::now();
+    profile_.integration_seconds += seconds(t, now);  // zeroing the accumulators
+    t = now;
+    for (std::size_t k = 0; k < terms_.size(); ++k) {
+        sum += terms_[k]->compute(p_, ft_, ctx);
+        now = Clock::now();
+        profile_.term_seconds[k] += seconds(t, now);
+        t = now;
+    }
     return sum;
 }
 
 void Simulation::step() {
+    const auto t0 = profiling_ ? Clock::now() : Clock::time_point{};
     integrator_.kick_drift(p_, ft_, dt_);
     ++steps_;
     time_ = static_cast<double>(steps_) * dt_;  // no accumulated round-off
+    const auto t1 = profiling_ ? Clock::now() : Clock::time_point{};
     const TermEnergy e = evaluate_forces(dt_);
+    const auto t2 = profiling_ ? Clock::now() : Clock::time_point{};
     energy_.kinetic = integrator_.kick(p_, ft_, dt_);
+    const auto t3 = profiling_ ? Clock::now() : Clock::time_point{};
     energy_.elastic = e.potential;
     energy_.external = e.external;
     // Trapezoidal rule on the dissipation power keeps the balance second order.
@@ -53,6 +86,10 @@ void Simulation::step() {
     energy_.work += 0.5 * dt_ * (work_power_ + e.work);
     work_power_ = e.work;
     check();
+    if (profiling_) {
+        profile_.integration_seconds += seconds(t0, t1) + seconds(t2, t3);
+        profile_.check_seconds += seconds(t3, Clock::now());
+    }
 }
 
 void Simulation::check() {

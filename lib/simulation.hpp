@@ -53,6 +53,19 @@ class Simulation {
     /// Every active term's stability limits for the current state.
     std::vector<TimeStepLimit> time_step_limits() const;
 
+    /// Wall time per part of the step, measured from the next step on once enabled (two clock
+    /// reads per term and step: about 0.1 us, against the tens of microseconds of a step).
+    struct Profile {
+        std::vector<double> term_seconds;  ///< per term, in the order of terms()
+        double integration_seconds = 0.0;  ///< kicks, drift, zeroing the forces
+        double check_seconds = 0.0;        ///< energy balance and divergence check
+    };
+    void enable_profile() {
+        profiling_ = true;
+        profile_.term_seconds.assign(terms_.size(), 0.0);
+    }
+    const Profile& profile() const { return profile_; }
+
   private:
     TermEnergy evaluate_forces(double dt);
     void check();
@@ -74,6 +87,8 @@ class Simulation {
     double max_external_work_ = 0.0;  // largest drop of the external potential so far
     double initial_external_ = 0.0;
     std::optional<std::string> divergence_;
+    bool profiling_ = false;
+    Profile profile_;
 };
 
 /// The smallest of all limits (the governing one), or nothing when no term limits dt.

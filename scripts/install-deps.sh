@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages that fiberdem needs to build, test and render, if missing.
 # Idempotent: does nothing (and needs no network) when everything is there.
+#   --bench  also LAMMPS, the reference of the benchmark (bench/README.md)
 set -euo pipefail
 
 packages=(
@@ -12,6 +13,7 @@ packages=(
   nlohmann-json3-dev
   xvfb xauth
 )
+if [ "${1:-}" = "--bench" ]; then packages+=(lammps); fi
 
 missing=()
 for p in "${packages[@]}"; do

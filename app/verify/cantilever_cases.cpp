@@ -51,7 +51,7 @@ struct Beam {
 };
 
 Beam beam_of(const BondedSystem& s) {
-    const BondCoefficients& c = s.bonds.coeff[0];
+    const BondCoefficients& c = s.bonds.coeff(0);
     // k_b = Y* I / s_0 and k_t = G* A / s_0: the chain's EI = Y* I and shear rigidity G* A.
     return Beam{c.s_0, s.p.mass[1], c.k_b * c.s_0, c.k_t * c.s_0, s.p.mass[1] / c.s_0,
                 c.k_t, c.k_b};
@@ -113,7 +113,7 @@ double small_load(CantileverLoad load, const Beam& b, int N) {
 double discrete_first_omega(BondedSystem& s) {
     auto terms = bond_terms(s);
     const UndampedModes modes(
-        linearise(s.p, terms, linearise_step * s.bonds.coeff[0].s_0, linearise_step));
+        linearise(s.p, terms, linearise_step * s.bonds.coeff(0).s_0, linearise_step));
     return modes.omega()[0];
 }
 
@@ -201,10 +201,14 @@ VerifyCase cantilever_frequency_case(bool quick) {
         linearise(probe.p, probe_terms, linearise_step * b.s_0, linearise_step));
     const UndampedModes modes(*lin);
     const double omega_1 = modes.omega()[0];
-    // Start in the discrete first mode, tip deflection 1e-5 L.
-    Eigen::VectorXd phi = modes.phi().col(0);
+    // Start in the discrete first mode.
+    // The eigenvector's sign is the solver's choice (round-off decides it): fix it by the tip, so
+    // that the modal coordinate always starts positive and the same crossings are timed.
     const long tip_z = 6 * static_cast<long>(lin->free.size() - 1) + 2;
-    const Eigen::VectorXd q0 = phi * (deflection_over_L * beam_L / phi[tip_z]);
+    const Eigen::VectorXd phi = modes.phi().col(0) / modes.phi().col(0)[tip_z];
+    // Tip 1e-6 L: at 1e-5 L the amplitude's own frequency shift, ~(w/L)^2, was the floor of
+    // the finest rung.
+    const Eigen::VectorXd q0 = phi * (0.1 * deflection_over_L * beam_L);
     const Eigen::VectorXd weight = lin->mass.cwiseProduct(phi);  // modal coordinate = weight . q
     constexpr int periods = 4;
 
@@ -212,7 +216,7 @@ VerifyCase cantilever_frequency_case(bool quick) {
     c.name = "cantilever_frequency";
     c.system =
         "undamped cantilever of 10 free spheres (as the static cases), released from its "
-        "first mode shape, w_tip = 1e-5 L";
+        "first mode shape, w_tip = 1e-6 L";
     c.reference = "first eigenfrequency of the discrete chain (generalized eigenproblem of K, M)";
     c.measure =
         "|omega_measured / omega_1 - 1|, omega from 4 periods of up-crossings of the "

@@ -58,14 +58,11 @@ std::optional<std::string> create_fiber_bonds(const Particles& p,
                             p.velocity[j],    p.angular_velocity[i], p.angular_velocity[j],
                             p.orientation[i], p.orientation[j]};
         const double s_0 = (p.position[j] - p.position[i]).norm();
-        bonds.i.push_back(static_cast<std::int32_t>(i));
-        bonds.j.push_back(static_cast<std::int32_t>(j));
-        bonds.rest.push_back(spec.keep_original_shape
-                                 ? rest_from_current(ends, p.radius[i], p.radius[j])
-                                 : rest_straight(s_0, p.radius[i], p.radius[j]));
-        bonds.coeff.push_back(BondCoefficients::from_materials(
-            bond_sphere(p, materials, i), bond_sphere(p, materials, j), s_0, spec.s_max));
-        bonds.intact.push_back(1);
+        bonds.add(static_cast<std::int32_t>(i), static_cast<std::int32_t>(j),
+                  spec.keep_original_shape ? rest_from_current(ends, p.radius[i], p.radius[j])
+                                           : rest_straight(s_0, p.radius[i], p.radius[j]),
+                  BondCoefficients::from_materials(bond_sphere(p, materials, i),
+                                                   bond_sphere(p, materials, j), s_0, spec.s_max));
     }
     return std::nullopt;
 }

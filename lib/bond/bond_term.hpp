@@ -3,13 +3,21 @@
 
 #include <memory>
 
+#include "lib/bond/bond_schedule.hpp"
 #include "lib/force/force_term.hpp"
 #include "lib/state/bonds.hpp"
 
 namespace fiberdem {
 
-/// Adds every intact bond's forces into ft and marks bonds that break (s > s_max) as broken.
-/// Cost per bond: one evaluate (about 250 flops with bending and damping), 2 gathers, 2 scatters.
+/// Adds every intact bond's forces into ft and marks bonds that break (s > s_max) as broken,
+/// on the threads of lib/parallel.hpp in the order of the schedule. partial: scratch, one entry
+/// per chunk. Cost per bond: one evaluate (about 250 flops with bending and damping), 2 gathers,
+/// 2 scatters.
+template <bool Bending, bool Damping>
+TermEnergy accumulate_bond_forces(const Particles& p, Bonds& bonds, const BondSchedule& schedule,
+                                  std::vector<TermEnergy>& partial, ForceTorque& ft);
+
+/// As above with a schedule made for this call (tests, one-off evaluations).
 template <bool Bending, bool Damping>
 TermEnergy accumulate_bond_forces(const Particles& p, Bonds& bonds, ForceTorque& ft);
 

@@ -12,6 +12,8 @@ BondRest rest_from_current(const BondEnds& e, double r_i, double r_j) {
     rest.q_rel0 = e.q_i.conjugate() * e.q_j;
     rest.l_i = s_0 * r_i / (r_i + r_j);
     rest.l_j = s_0 * r_j / (r_i + r_j);
+    rest.s_0 = s_0;
+    rest.f_i = r_i / (r_i + r_j);
     return rest;
 }
 
@@ -22,6 +24,8 @@ BondRest rest_straight(double s_0, double r_i, double r_j) {
     rest.q_rel0 = Quat::Identity();
     rest.l_i = s_0 * r_i / (r_i + r_j);
     rest.l_j = s_0 * r_j / (r_i + r_j);
+    rest.s_0 = s_0;
+    rest.f_i = r_i / (r_i + r_j);
     return rest;
 }
 

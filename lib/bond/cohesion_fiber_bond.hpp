@@ -15,131 +15,165 @@
 // and the relative angular velocity (bending, twist): it vanishes for any rigid motion, always
 // dissipates, and conserves both momenta exactly.
 
+#include <type_traits>
+
 #include "lib/bond/bond_coefficients.hpp"
 #include "lib/math.hpp"
 
 namespace fiberdem {
 
-/// Rest state of a bond, fixed at creation (body frames of the two spheres).
-struct BondRest {
-    Vec3 a_i;     ///< unit attachment direction in i's body frame (towards j at rest); also the
-                  ///< bond axis t that twist is measured about
-    Vec3 a_j;     ///< unit attachment direction in j's body frame (towards i at rest)
-    Quat q_rel0;  ///< body_i_from_body_j at rest: q_i^* q_j
-    double l_i;   ///< lever of i: s_0 r_i / (r_i + r_j) [m]
-    double l_j;   ///< lever of j: s_0 r_j / (r_i + r_j) [m]
+/// Rest state of a bond, fixed at creation (body frames of the two spheres). S is double, or
+/// Lanes (lib/simd/lanes.hpp) for four bonds at once.
+template <class S>
+struct BondRestOf {
+    Eigen::Matrix<S, 3, 1> a_i;   ///< unit attachment direction in i's body frame (towards j at
+                                  ///< rest); also the bond axis t that twist is measured about
+    Eigen::Matrix<S, 3, 1> a_j;   ///< unit attachment direction in j's body frame (towards i)
+    Eigen::Quaternion<S> q_rel0;  ///< body_i_from_body_j at rest: q_i^* q_j
+    S l_i;                        ///< lever of i: s_0 r_i / (r_i + r_j) [m]
+    S l_j;                        ///< lever of j: s_0 r_j / (r_i + r_j) [m]
+    S s_0;                        ///< rest length [m]
+    S f_i;  ///< r_i / (r_i + r_j): where the centre line meets the contact plane [-]
 };
+using BondRest = BondRestOf<double>;
 
 /// The state of the two spheres that a bond reads.
-struct BondEnds {
-    Vec3 x_i, x_j;          ///< centres [m]
-    Vec3 v_i, v_j;          ///< velocities [m/s]
-    Vec3 omega_i, omega_j;  ///< angular velocities, world frame [rad/s]
-    Quat q_i, q_j;          ///< world_from_body
+template <class S>
+struct BondEndsOf {
+    Eigen::Matrix<S, 3, 1> x_i, x_j;          ///< centres [m]
+    Eigen::Matrix<S, 3, 1> v_i, v_j;          ///< velocities [m/s]
+    Eigen::Matrix<S, 3, 1> omega_i, omega_j;  ///< angular velocities, world frame [rad/s]
+    Eigen::Quaternion<S> q_i, q_j;            ///< world_from_body
 };
+using BondEnds = BondEndsOf<double>;
 
 /// What the bond does. Force on i is -force_on_j.
-struct BondResult {
-    Vec3 force_on_j = Vec3::Zero();   ///< [N]
-    Vec3 torque_on_i = Vec3::Zero();  ///< [N m]
-    Vec3 torque_on_j = Vec3::Zero();  ///< [N m]
-    double energy = 0.0;              ///< elastic energy U [J]
-    double dissipation = 0.0;         ///< power dissipated by the dashpots, >= 0 [W]
-    double normal_force = 0.0;        ///< F_n, positive = repulsive (compression) [N]
-    double shear_force = 0.0;         ///< |force on j perpendicular to n| [N]
-    double bending_moment = 0.0;      ///< |elastic moment on j perpendicular to the axis| [N m]
-    double twist_moment = 0.0;        ///< elastic moment on j about the axis [N m]
-    double strain = 0.0;              ///< (s - s_0) / s_0 [-]
-    bool broken = false;              ///< s > s_max: no force, the bond is gone for good
+template <class S>
+struct BondResultOf {
+    using V = Eigen::Matrix<S, 3, 1>;
+    V force_on_j = V::Zero();     ///< [N]
+    V torque_on_i = V::Zero();    ///< [N m]
+    V torque_on_j = V::Zero();    ///< [N m]
+    S energy = 0.0;               ///< elastic energy U [J]
+    S dissipation = 0.0;          ///< power dissipated by the dashpots, >= 0 [W]
+    S length = 0.0;               ///< s = |x_j - x_i| [m]
+    double normal_force = 0.0;    ///< F_n, positive = repulsive (compression) [N] (Observe)
+    double shear_force = 0.0;     ///< |force on j perpendicular to n| [N] (Observe)
+    double bending_moment = 0.0;  ///< |elastic moment on j perpendicular to the axis| [N m]
+    double twist_moment = 0.0;    ///< elastic moment on j about the axis [N m] (Observe)
+    double strain = 0.0;          ///< (s - s_0) / s_0 [-] (Observe)
+    bool broken = false;          ///< s > s_max: no force, the bond is gone for good
 };
+using BondResult = BondResultOf<double>;
 
-/// Evaluates one bond. No loops, indices, allocation, I/O or exceptions. Bending and Damping
-/// are chosen once at assembly (bending = off is the seed's plain two-force model); Observe
-/// adds the output-only quantities (strain, shear force, moments), which the time loop skips.
-template <bool Bending, bool Damping, bool Observe = true>
-inline BondResult evaluate(const BondCoefficients& c, const BondRest& rest, const BondEnds& e) {
-    BondResult out;
-    const Vec3 d = e.x_j - e.x_i;
-    const double s = d.norm();
-    if constexpr (Observe) out.strain = (s - c.s_0) / c.s_0;
-    if (s > c.s_max) {
-        out.broken = true;
-        return out;
+/// Evaluates one bond (S = double) or four (S = Lanes; the caller checks breakage from
+/// `length`). No loops, indices, allocation, I/O or exceptions. Bending and Damping are chosen
+/// once at assembly (bending = off is the seed's plain two-force model); Observe adds the
+/// output-only quantities (strain, shear force, moments), which the time loop skips. Always
+/// inlined into the bond loop, so that the result never goes through memory.
+template <bool Bending, bool Damping, bool Observe = true, class S = double>
+[[gnu::always_inline]] inline BondResultOf<S> evaluate(const BondCoefficients& c,
+                                                       const BondRestOf<S>& rest,
+                                                       const BondEndsOf<S>& e) {
+    using V = Eigen::Matrix<S, 3, 1>;
+    using Q = Eigen::Quaternion<S>;
+    using std::sqrt;
+    constexpr bool scalar = std::is_same_v<S, double>;
+    BondResultOf<S> out;
+    const V d = e.x_j - e.x_i;
+    const S s = sqrt(d.squaredNorm());
+    out.length = s;
+    if constexpr (scalar) {
+        if constexpr (Observe) out.strain = (s - rest.s_0) / rest.s_0;
+        if (s > c.s_max) {
+            out.broken = true;
+            return out;
+        }
     }
-    const Vec3 n = d / s;
+    const S inv_s = S(1.0) / s;
+    const V n = inv_s * d;
 
     // Normal spring: F_n = k_n (s_0 - s), positive = repulsive; force on j is +F_n n.
-    double F_n = c.k_n * (c.s_0 - s);
-    out.energy = 0.5 * c.k_n * sqr(s - c.s_0);
+    const S k_n = c.k_n;
+    S F_n = k_n * (rest.s_0 - s);
+    out.energy = S(0.5) * k_n * (s - rest.s_0) * (s - rest.s_0);
 
     // Shear spring on the mismatch of the two material contact points, s_t = P(n)(A_j - A_i).
     // U_t = 1/2 k_t (|w|^2 - (n.w)^2) with w = A_j - A_i; its gradient w.r.t. x_j is
     // -k_t (n.w)/s s_t, which is the seed's -k_t s_t up to the factor -(n.w)/s = s_0/s + O(s_t^2).
-    const Vec3 t = e.q_i * rest.a_i;  // the bond axis carried by i, towards j at rest
-    const Vec3 A_i = rest.l_i * t;
-    const Vec3 A_j = rest.l_j * (e.q_j * rest.a_j);
-    const Vec3 w = A_j - A_i;
-    const double n_w = n.dot(w);
-    const Vec3 s_t = w - n_w * n;
-    const Vec3 k_t_s_t = c.k_t * s_t;
-    Vec3 force_on_j = (n_w / s) * k_t_s_t;
+    const V t = e.q_i * rest.a_i;  // the bond axis carried by i, towards j at rest
+    const V A_i = rest.l_i * t;
+    const V A_j = rest.l_j * (e.q_j * rest.a_j);
+    const V w = A_j - A_i;
+    const S n_w = n.dot(w);
+    const V s_t = w - n_w * n;
+    const V k_t_s_t = S(c.k_t) * s_t;
+    V force_on_j = (n_w * inv_s) * k_t_s_t;
     out.torque_on_i = A_i.cross(k_t_s_t);
-    out.torque_on_j = -A_j.cross(k_t_s_t);
-    out.energy += 0.5 * k_t_s_t.dot(s_t);
+    out.torque_on_j = k_t_s_t.cross(A_j);
+    out.energy += S(0.5) * k_t_s_t.dot(s_t);
 
     if constexpr (Bending) {
         // Deviation of the relative rotation from its rest value, as a world-frame rotation.
-        const Quat delta = e.q_j * rest.q_rel0.conjugate() * e.q_i.conjugate();
-        const double w_d = delta.w();
-        const Vec3 v = delta.vec();
-        const double v_t = v.dot(t);
+        const Q delta = e.q_j * rest.q_rel0.conjugate() * e.q_i.conjugate();
+        const S w_d = delta.w();
+        const V v = delta.vec();
+        const S v_t = v.dot(t);
         // U_rot = 2 k_b (|v|^2 - (v.t)^2) + 2 k_tw (v.t)^2 and g = dU_rot/dv.
-        const Vec3 g = 4.0 * c.k_b * (v - v_t * t) + 4.0 * c.k_tw * v_t * t;
-        out.energy += 2.0 * c.k_b * (v.squaredNorm() - sqr(v_t)) + 2.0 * c.k_tw * sqr(v_t);
+        const S k_b = c.k_b;
+        const S k_tw_b_v_t = S(4.0 * (c.k_tw - c.k_b)) * v_t;
+        const V g = (S(4.0) * k_b) * v + k_tw_b_v_t * t;
+        out.energy += S(2.0) * k_b * v.squaredNorm() + S(0.5) * k_tw_b_v_t * v_t;
         // dv = (w dtheta_j + dtheta_j x v)/2 for a rotation of j, (-w dtheta_i + dtheta_i x v)/2
         // for one of i; t turns with i, which adds the last term to i's torque.
-        const Vec3 v_x_g = v.cross(g);
-        const Vec3 torque_rot_j = -0.5 * (w_d * g + v_x_g);
-        const Vec3 torque_rot_i =
-            0.5 * (w_d * g - v_x_g) - 4.0 * (c.k_tw - c.k_b) * v_t * t.cross(v);
+        const V v_x_g = v.cross(g);
+        const V w_g = w_d * g;
+        const V torque_rot_j = S(-0.5) * (w_g + v_x_g);
+        const V torque_rot_i = S(0.5) * (w_g - v_x_g) - k_tw_b_v_t * t.cross(v);
         out.torque_on_i += torque_rot_i;
         out.torque_on_j += torque_rot_j;
-        if constexpr (Observe) {
+        if constexpr (Observe && scalar) {
             out.twist_moment = torque_rot_j.dot(t);
             out.bending_moment = (torque_rot_j - out.twist_moment * t).norm();
         }
     }
 
     if constexpr (Damping) {
-        // Dashpots act at the centre-line contact point B (B_i from i, B_j from j, B_j - B_i = -d)
-        // so that they vanish for rigid motion and conserve angular momentum exactly.
-        const double f_i = rest.l_i / (rest.l_i + rest.l_j);
-        const Vec3 B_i = f_i * d;
-        const Vec3 B_j = (f_i - 1.0) * d;
-        const Vec3 dv = e.v_j - e.v_i + e.omega_j.cross(B_j) - e.omega_i.cross(B_i);
-        const double v_n = dv.dot(n);
-        const Vec3 v_t = dv - v_n * n;
-        F_n -= c.d_n * v_n;
-        const Vec3 F_t_damp = -c.d_t * v_t;
+        // Dashpots act at the centre-line contact point B (B_i = f_i d from i, B_j = (f_i - 1) d
+        // from j) so that they vanish for rigid motion and conserve angular momentum exactly.
+        // omega_j x B_j - omega_i x B_i = d x omega_B with omega_B = f_i omega_i + (1-f_i) omega_j.
+        const V omega_B = rest.f_i * e.omega_i + (S(1.0) - rest.f_i) * e.omega_j;
+        const V dv = e.v_j - e.v_i + d.cross(omega_B);
+        const S v_n = dv.dot(n);
+        const V v_tan = dv - v_n * n;
+        const S d_n = c.d_n, d_t = c.d_t;
+        F_n -= d_n * v_n;
+        const V F_t_damp = -d_t * v_tan;
         force_on_j += F_t_damp;
-        out.torque_on_j += B_j.cross(F_t_damp);
-        out.torque_on_i -= B_i.cross(F_t_damp);
-        out.dissipation = c.d_n * sqr(v_n) + c.d_t * v_t.squaredNorm();
+        // B x F for both ends from one cross product: B_j x F = (f_i - 1) d x F, B_i x F = f_i d x
+        // F.
+        const V d_x_F = d.cross(F_t_damp);
+        out.torque_on_j += (rest.f_i - S(1.0)) * d_x_F;
+        out.torque_on_i -= rest.f_i * d_x_F;
+        out.dissipation = d_n * v_n * v_n + d_t * v_tan.squaredNorm();
         if constexpr (Bending) {
-            const Vec3 omega_rel = e.omega_j - e.omega_i;
-            const Vec3 omega_ax = omega_rel.dot(n) * n;
-            const Vec3 omega_bend = omega_rel - omega_ax;
-            const Vec3 torque_damp_j = -c.d_b * omega_bend - c.d_tw * omega_ax;
+            const S d_b = c.d_b, d_tw = c.d_tw;
+            const V omega_rel = e.omega_j - e.omega_i;
+            const S omega_n = omega_rel.dot(n);
+            const V omega_bend = omega_rel - omega_n * n;
+            const V torque_damp_j = -d_b * omega_bend - (d_tw * omega_n) * n;
             out.torque_on_j += torque_damp_j;
             out.torque_on_i -= torque_damp_j;
-            out.dissipation += c.d_b * omega_bend.squaredNorm() + c.d_tw * omega_ax.squaredNorm();
+            out.dissipation += d_b * omega_bend.squaredNorm() + d_tw * omega_n * omega_n;
         }
     }
 
     force_on_j += F_n * n;
     out.force_on_j = force_on_j;
-    out.normal_force = F_n;
-    if constexpr (Observe) out.shear_force = (force_on_j - force_on_j.dot(n) * n).norm();
+    if constexpr (scalar) {
+        out.normal_force = F_n;
+        if constexpr (Observe) out.shear_force = (force_on_j - force_on_j.dot(n) * n).norm();
+    }
     return out;
 }
 

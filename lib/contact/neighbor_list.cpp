@@ -5,14 +5,29 @@
 #include <cmath>
 #include <limits>
 
+#include "lib/parallel.hpp"
+
 namespace fiberdem {
 
 bool NeighborList::stale(const Particles& p) const {
     if (x_at_build_.size() != p.size() || builds_ == 0) return true;
     const double limit2 = sqr(0.5 * skin_);
-    for (std::size_t i = 0; i < p.size(); ++i)
-        if ((p.position[i] - x_at_build_[i]).squaredNorm() > limit2) return true;
-    return false;
+    struct Moved {
+        bool any = false;
+        Moved& operator+=(const Moved& o) {
+            any = any || o.any;
+            return *this;
+        }
+    };
+    return parallel_reduce<Moved>(
+               p.size(),
+               [&](std::size_t begin, std::size_t end) {
+                   Moved m;
+                   for (std::size_t i = begin; i < end; ++i)
+                       m.any = m.any || (p.position[i] - x_at_build_[i]).squaredNorm() > limit2;
+                   return m;
+               })
+        .any;
 }
 
 void NeighborList::build(const Particles& p, const PairExclusions& exclusions) {

@@ -2,13 +2,23 @@
 
 #include <algorithm>
 #include <cassert>
+#include <chrono>
 #include <cmath>
 #include <sstream>
 #include <tuple>
 
 #include "lib/contact/hertz_time_step.hpp"
+#include "lib/cpu_dispatch.hpp"
+#include "lib/parallel.hpp"
 
 namespace fiberdem {
+
+SphereContactTerm::Partial& SphereContactTerm::Partial::operator+=(const Partial& o) {
+    energy += o.energy;
+    contacts += o.contacts;
+    max_overlap = std::max(max_overlap, o.max_overlap);
+    return *this;
+}
 
 SphereContactTerm::SphereContactTerm(std::vector<ContactMaterial> materials, const Bonds* bonds,
                                      double skin, double v_impact)
@@ -32,33 +42,59 @@ void SphereContactTerm::rebuild(const Particles& p) {
     std::swap(history_, old_history_);
     list_.carry_over(old_history_, history_, Vec3(Vec3::Zero()));
     intact_at_build_ = bonds_ != nullptr ? bonds_->count_intact() : 0;
-}
 
-TermEnergy SphereContactTerm::compute(const Particles& p, ForceTorque& ft, const StepContext& ctx) {
+    // Transposed list: for every sphere j, the pair slots where it is the partner, in ascending
+    // row order (a counting sort), for the second pass of compute().
     const std::size_t n = p.size();
-    if (inv_mass_.size() != n) {
-        inv_mass_.resize(n);
-        for (std::size_t i = 0; i < n; ++i) inv_mass_[i] = p.fixed[i] ? 0.0 : 1.0 / p.mass[i];
-    }
-    // A broken bond turns its pair into a contact pair: rebuild so that the list has it.
-    const bool bonds_changed = bonds_ != nullptr && bonds_->count_intact() != intact_at_build_;
-    if (bonds_changed || list_.stale(p)) rebuild(p);
-
-    TermEnergy total;
-    std::size_t contacts = 0;
-    double max_overlap = 0.0;
     const auto& row_start = list_.row_start();
     const auto& partner = list_.partner();
-    for (std::size_t i = 0; i < n; ++i) {
+    partner_start_.assign(n + 1, 0);
+    for (const std::int32_t j : partner) ++partner_start_[static_cast<std::size_t>(j) + 1];
+    for (std::size_t k = 0; k < n; ++k) partner_start_[k + 1] += partner_start_[k];
+    partner_slot_.resize(partner.size());
+    std::vector<std::int32_t> fill(partner_start_.begin(), partner_start_.end() - 1);
+    for (std::size_t i = 0; i < n; ++i)
+        for (std::int32_t k = row_start[i]; k < row_start[i + 1]; ++k)
+            partner_slot_[static_cast<std::size_t>(fill[static_cast<std::size_t>(partner[k])]++)] =
+                k;
+    partner_force_.resize(partner.size());
+    partner_torque_.resize(partner.size());
+    touching_.assign(partner.size(), 0);
+}
+
+namespace {
+
+/// What the contact rows read and write besides the spheres.
+struct ContactRows {
+    const std::int32_t* row_start;
+    const std::int32_t* partner;
+    const double* inv_mass;
+    const HertzMindlinPairTable* pairs;
+    Vec3* history;
+    Vec3* partner_force;   ///< force on the partner j of each slot
+    Vec3* partner_torque;  ///< torque on j
+    std::uint8_t* touching;
+};
+
+/// Pass 1 over rows [begin, end): every listed pair (i, j) of these rows. i's force and torque go
+/// straight into ft (the row is this thread's); j's are left in the pair's slot.
+FIBERDEM_HOT_LOOP SphereContactTerm::Partial contact_rows(const Particles& p, ForceTorque& ft,
+                                                          const ContactRows& c, double dt,
+                                                          std::size_t begin, std::size_t end) {
+    SphereContactTerm::Partial part;
+    for (std::size_t i = begin; i < end; ++i) {
         const Vec3 x_i = p.position[i];
         const double r_i = p.radius[i];
-        for (std::int32_t k = row_start[i]; k < row_start[i + 1]; ++k) {
-            const std::int32_t j = partner[k];
+        Vec3 force_i = Vec3::Zero();
+        Vec3 torque_i = Vec3::Zero();
+        for (std::int32_t k = c.row_start[i]; k < c.row_start[i + 1]; ++k) {
+            const std::int32_t j = c.partner[k];
             const Vec3 d = x_i - p.position[j];  // from j to i
             const double r_sum = r_i + p.radius[j];
             const double dist2 = d.squaredNorm();
             if (dist2 >= r_sum * r_sum) {
-                history_[k] = Vec3::Zero();  // the contact opened: its history is gone
+                c.history[k] = Vec3::Zero();  // the contact opened: its history is gone
+                c.touching[k] = 0;
                 continue;
             }
             const double dist = std::sqrt(dist2);
@@ -71,28 +107,82 @@ TermEnergy SphereContactTerm::compute(const Particles& p, ForceTorque& ft, const
             const Vec3 arm_j = (p.radius[j] - 0.5 * delta) * n_ji;
             const Vec3 v_rel = p.velocity[i] + p.angular_velocity[i].cross(arm_i) - p.velocity[j] -
                                p.angular_velocity[j].cross(arm_j);
-            const HertzMindlinPair& pair = pairs_(p.material[i], p.material[j]);
-            const HertzMindlinCoefficients c{pair.Y_star,
-                                             pair.G_star,
-                                             r_i * p.radius[j] / r_sum,
-                                             1.0 / (inv_mass_[i] + inv_mass_[j]),
-                                             pair.beta,
-                                             pair.mu};
+            const HertzMindlinPair& pair = (*c.pairs)(p.material[i], p.material[j]);
+            const HertzMindlinCoefficients coeff{pair.Y_star,
+                                                 pair.G_star,
+                                                 r_i * p.radius[j] / r_sum,
+                                                 1.0 / (c.inv_mass[i] + c.inv_mass[j]),
+                                                 pair.beta,
+                                                 pair.mu};
             const ContactResult r =
-                hertz_mindlin(c, ContactKinematics{delta, n_ji, v_rel}, history_[k], ctx.dt);
-            ft.force[i] += r.force_on_a;
-            ft.force[j] -= r.force_on_a;
-            ft.torque[i] += arm_i.cross(r.force_on_a);
-            ft.torque[j] -= arm_j.cross(r.force_on_a);
-            total.potential += r.energy;
-            total.dissipation += r.dissipation;
-            ++contacts;
-            max_overlap = std::max(max_overlap, delta);
+                hertz_mindlin(coeff, ContactKinematics{delta, n_ji, v_rel}, c.history[k], dt);
+            force_i += r.force_on_a;
+            torque_i += arm_i.cross(r.force_on_a);
+            c.partner_force[k] = -r.force_on_a;
+            c.partner_torque[k] = r.force_on_a.cross(arm_j);
+            c.touching[k] = 1;
+            part.energy.potential += r.energy;
+            part.energy.dissipation += r.dissipation;
+            ++part.contacts;
+            part.max_overlap = std::max(part.max_overlap, delta);
+        }
+        ft.force[i] += force_i;
+        ft.torque[i] += torque_i;
+    }
+    return part;
+}
+
+}  // namespace
+
+TermEnergy SphereContactTerm::compute(const Particles& p, ForceTorque& ft, const StepContext& ctx) {
+    const std::size_t n = p.size();
+    if (inv_mass_.size() != n) {
+        inv_mass_.resize(n);
+        for (std::size_t i = 0; i < n; ++i) inv_mass_[i] = p.fixed[i] ? 0.0 : 1.0 / p.mass[i];
+    }
+    // A broken bond turns its pair into a contact pair: rebuild so that the list has it.
+    const bool bonds_changed = bonds_ != nullptr && bonds_->count_intact() != intact_at_build_;
+    if (bonds_changed || list_.stale(p)) {
+        const auto t0 = std::chrono::steady_clock::now();
+        rebuild(p);
+        rebuild_seconds_ +=
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    }
+
+    const ContactRows rows{
+        list_.row_start().data(), list_.partner().data(), inv_mass_.data(),       &pairs_,
+        history_.data(),          partner_force_.data(),  partner_torque_.data(), touching_.data()};
+    // Pass 1 over the rows, pass 2 over the spheres, in one team of threads. Rows are taken in
+    // small blocks, dynamically: contacts gather where the pile touches, not evenly by index.
+    constexpr std::size_t rows_per_block = 128;
+    const std::size_t blocks = (n + rows_per_block - 1) / rows_per_block;
+    partial_.assign(blocks, SphereContactTerm::Partial{});
+#pragma omp parallel if (n >= default_grain)
+    {
+#pragma omp for schedule(static)
+        for (std::ptrdiff_t b = 0; b < static_cast<std::ptrdiff_t>(blocks); ++b) {
+            const std::size_t begin = static_cast<std::size_t>(b) * rows_per_block;
+            partial_[static_cast<std::size_t>(b)] =
+                contact_rows(p, ft, rows, ctx.dt, begin, std::min(n, begin + rows_per_block));
+        }
+        // Every sphere adds what its pairs as partner left, in ascending row order. The order of
+        // the additions into a sphere is fixed (own row, then as partner), whatever the threads.
+#pragma omp for schedule(static)
+        for (std::ptrdiff_t jj = 0; jj < static_cast<std::ptrdiff_t>(n); ++jj) {
+            const auto j = static_cast<std::size_t>(jj);
+            for (std::int32_t s = partner_start_[j]; s < partner_start_[j + 1]; ++s) {
+                const auto k = static_cast<std::size_t>(partner_slot_[static_cast<std::size_t>(s)]);
+                if (!touching_[k]) continue;
+                ft.force[j] += partner_force_[k];
+                ft.torque[j] += partner_torque_[k];
+            }
         }
     }
-    contacts_ = contacts;
-    max_overlap_ = max_overlap;
-    return total;
+    SphereContactTerm::Partial sum;
+    for (const SphereContactTerm::Partial& x : partial_) sum += x;
+    contacts_ = sum.contacts;
+    max_overlap_ = sum.max_overlap;
+    return sum.energy;
 }
 
 std::vector<TimeStepLimit> SphereContactTerm::time_step_limits(const Particles& p) const {

@@ -19,8 +19,10 @@ namespace fiberdem {
 /// per listed pair, carried over to the new list at every rebuild (pairs that stay listed keep
 /// it), rotated onto the current tangent plane at every step and dropped when the contact opens.
 /// Cost per listed pair: one squared distance; per contact one hertz_mindlin (about 100 flops),
-/// 2 gathers and 2 scatters. No allocation per step; rows of the list are independent, so the
-/// loop can later run on threads with per-thread force buffers.
+/// 2 gathers and 2 scatters. No allocation per step. Rows run on the threads (lib/parallel.hpp):
+/// a row's own sphere takes its forces at once, the partner's wait in the pair's slot and are
+/// added in a second pass over the spheres, so that no two threads write one sphere and every
+/// sum has the same order on any number of threads.
 class SphereContactTerm final : public ForceTerm {
   public:
     /// materials[k]: contact material of material index k. bonds: the bonds whose intact pairs
@@ -39,8 +41,18 @@ class SphereContactTerm final : public ForceTerm {
     /// Largest overlap of the last evaluation [m].
     double max_overlap() const { return max_overlap_; }
     const NeighborList& neighbor_list() const { return list_; }
+    /// Wall time spent rebuilding the neighbour list so far [s].
+    double rebuild_seconds() const { return rebuild_seconds_; }
     /// Tangential history of listed pair k (as in neighbor_list().partner()) [m].
     const std::vector<Vec3>& history() const { return history_; }
+
+    /// What one block of rows adds up.
+    struct Partial {
+        TermEnergy energy;
+        std::size_t contacts = 0;
+        double max_overlap = 0.0;
+        Partial& operator+=(const Partial& o);
+    };
 
   private:
     void rebuild(const Particles& p);
@@ -53,6 +65,14 @@ class SphereContactTerm final : public ForceTerm {
     std::size_t intact_at_build_ = 0;
     std::vector<Vec3> history_, old_history_;
     std::vector<double> inv_mass_;  ///< 0 for fixed spheres
+    // Second pass: for sphere j, the slots k where it is the partner are
+    // partner_slot_[partner_start_[j] .. partner_start_[j+1]); slot k holds the force and torque
+    // on the partner of listed pair k, valid when touching_[k].
+    std::vector<std::int32_t> partner_start_, partner_slot_;
+    std::vector<Vec3> partner_force_, partner_torque_;
+    std::vector<std::uint8_t> touching_;
+    double rebuild_seconds_ = 0.0;
+    std::vector<Partial> partial_;  ///< per block of rows, added in block order
     std::size_t contacts_ = 0;
     double max_overlap_ = 0.0;
 };

@@ -2,6 +2,8 @@
 
 #include <sstream>
 
+#include "lib/parallel.hpp"
+
 namespace fiberdem {
 
 std::string GravityTerm::describe() const {
@@ -11,12 +13,14 @@ std::string GravityTerm::describe() const {
 }
 
 TermEnergy GravityTerm::compute(const Particles& p, ForceTorque& ft, const StepContext&) {
-    TermEnergy e;
-    for (std::size_t i = 0; i < p.size(); ++i) {
-        ft.force[i] += p.mass[i] * g_;
-        e.external -= p.mass[i] * g_.dot(p.position[i]);
-    }
-    return e;
+    return parallel_reduce<TermEnergy>(p.size(), [&](std::size_t begin, std::size_t end) {
+        TermEnergy e;
+        for (std::size_t i = begin; i < end; ++i) {
+            ft.force[i] += p.mass[i] * g_;
+            e.external -= p.mass[i] * g_.dot(p.position[i]);
+        }
+        return e;
+    });
 }
 
 }  // namespace fiberdem

@@ -2,6 +2,8 @@
 
 #include <sstream>
 
+#include "lib/parallel.hpp"
+
 namespace fiberdem {
 
 std::string ViscousDampingTerm::describe() const {
@@ -11,14 +13,16 @@ std::string ViscousDampingTerm::describe() const {
 }
 
 TermEnergy ViscousDampingTerm::compute(const Particles& p, ForceTorque& ft, const StepContext&) {
-    TermEnergy e;
-    for (std::size_t i = 0; i < p.size(); ++i) {
-        ft.force[i] -= c_ * p.mass[i] * p.velocity[i];
-        ft.torque[i] -= c_ * p.inertia[i] * p.angular_velocity[i];
-        e.dissipation += c_ * (p.mass[i] * p.velocity[i].squaredNorm() +
-                               p.inertia[i] * p.angular_velocity[i].squaredNorm());
-    }
-    return e;
+    return parallel_reduce<TermEnergy>(p.size(), [&](std::size_t begin, std::size_t end) {
+        TermEnergy e;
+        for (std::size_t i = begin; i < end; ++i) {
+            ft.force[i] -= c_ * p.mass[i] * p.velocity[i];
+            ft.torque[i] -= c_ * p.inertia[i] * p.angular_velocity[i];
+            e.dissipation += c_ * (p.mass[i] * p.velocity[i].squaredNorm() +
+                                   p.inertia[i] * p.angular_velocity[i].squaredNorm());
+        }
+        return e;
+    });
 }
 
 std::vector<TimeStepLimit> ViscousDampingTerm::time_step_limits(const Particles&) const {

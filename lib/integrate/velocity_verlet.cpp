@@ -1,5 +1,8 @@
 #include "lib/integrate/velocity_verlet.hpp"
 
+#include "lib/cpu_dispatch.hpp"
+#include "lib/parallel.hpp"
+
 namespace fiberdem {
 
 void VelocityVerlet::cache_inverse_masses(const Particles& p) {
@@ -12,44 +15,78 @@ void VelocityVerlet::cache_inverse_masses(const Particles& p) {
     }
 }
 
-void VelocityVerlet::kick_drift(Particles& p, const ForceTorque& ft, double dt) {
-    const std::size_t n = p.size();
-    cache_inverse_masses(p);
-    v_half_.resize(n);
-    omega_half_.resize(n);
+namespace {
+
+/// One sphere of kick_drift_range.
+[[gnu::always_inline]] inline void kick_drift_one(Particles& p, ForceTorque& ft, double dt,
+                                                  const double* inv_mass, const double* inv_inertia,
+                                                  Vec3* v_half, Vec3* omega_half, std::size_t i) {
     const double h = 0.5 * dt;
-    for (std::size_t i = 0; i < n; ++i) {
-        if (p.fixed[i]) {
-            v_half_[i] = omega_half_[i] = Vec3::Zero();
-            continue;
-        }
-        const Vec3 a = inv_mass_[i] * ft.force[i];
-        const Vec3 alpha = inv_inertia_[i] * ft.torque[i];
-        v_half_[i] = p.velocity[i] + h * a;
-        omega_half_[i] = p.angular_velocity[i] + h * alpha;
-        p.position[i] += dt * v_half_[i];
-        // Isotropic inertia: omega is constant during the drift, so the rotation is exact.
-        p.orientation[i] = (quat_from_rotation_vector(dt * omega_half_[i]) * p.orientation[i]);
-        p.orientation[i].normalize();
-        p.velocity[i] = v_half_[i] + h * a;
-        p.angular_velocity[i] = omega_half_[i] + h * alpha;
+    const Vec3 a = inv_mass[i] * ft.force[i];
+    const Vec3 alpha = inv_inertia[i] * ft.torque[i];
+    ft.force[i] = ft.torque[i] = Vec3::Zero();  // used: ready for the next evaluation
+    if (p.fixed[i]) {
+        v_half[i] = omega_half[i] = Vec3::Zero();
+        return;
     }
+    v_half[i] = p.velocity[i] + h * a;
+    omega_half[i] = p.angular_velocity[i] + h * alpha;
+    p.position[i] += dt * v_half[i];
+    // Isotropic inertia: omega is constant during the drift, so the rotation is exact.
+    Quat q = quat_from_rotation_vector(dt * omega_half[i]) * p.orientation[i];
+    // |q|^2 = 1 + O(1e-16): one Newton step for 1/|q| renormalises to round-off without a
+    // square root or a division.
+    q.coeffs() *= 1.5 - 0.5 * q.squaredNorm();
+    p.orientation[i] = q;
+    p.velocity[i] = v_half[i] + h * a;
+    p.angular_velocity[i] = omega_half[i] + h * alpha;
 }
 
-double VelocityVerlet::kick(Particles& p, const ForceTorque& ft, double dt) {
+FIBERDEM_HOT_LOOP void kick_drift_range(Particles& p, ForceTorque& ft, double dt,
+                                        const double* inv_mass, const double* inv_inertia,
+                                        Vec3* v_half, Vec3* omega_half, std::size_t begin,
+                                        std::size_t end) {
+    // Four spheres at a time in Lanes measured no faster (the loop streams memory); kept scalar.
+    for (std::size_t i = begin; i < end; ++i)
+        kick_drift_one(p, ft, dt, inv_mass, inv_inertia, v_half, omega_half, i);
+}
+
+FIBERDEM_HOT_LOOP double kick_range(Particles& p, const ForceTorque& ft, double dt,
+                                    const double* inv_mass, const double* inv_inertia,
+                                    const Vec3* v_half, const Vec3* omega_half, std::size_t begin,
+                                    std::size_t end) {
     const double h = 0.5 * dt;
     double e_kin = 0.0;
-    for (std::size_t i = 0; i < p.size(); ++i) {
+    for (std::size_t i = begin; i < end; ++i) {
         if (p.fixed[i]) {
             p.velocity[i] = p.angular_velocity[i] = Vec3::Zero();
             continue;
         }
-        p.velocity[i] = v_half_[i] + (h * inv_mass_[i]) * ft.force[i];
-        p.angular_velocity[i] = omega_half_[i] + (h * inv_inertia_[i]) * ft.torque[i];
+        p.velocity[i] = v_half[i] + (h * inv_mass[i]) * ft.force[i];
+        p.angular_velocity[i] = omega_half[i] + (h * inv_inertia[i]) * ft.torque[i];
         e_kin += 0.5 * (p.mass[i] * p.velocity[i].squaredNorm() +
                         p.inertia[i] * p.angular_velocity[i].squaredNorm());
     }
     return e_kin;
+}
+
+}  // namespace
+
+void VelocityVerlet::kick_drift(Particles& p, ForceTorque& ft, double dt) {
+    cache_inverse_masses(p);
+    v_half_.resize(p.size());
+    omega_half_.resize(p.size());
+    parallel_blocks(p.size(), [&](std::size_t begin, std::size_t end) {
+        kick_drift_range(p, ft, dt, inv_mass_.data(), inv_inertia_.data(), v_half_.data(),
+                         omega_half_.data(), begin, end);
+    });
+}
+
+double VelocityVerlet::kick(Particles& p, const ForceTorque& ft, double dt) {
+    return parallel_reduce<double>(p.size(), [&](std::size_t begin, std::size_t end) {
+        return kick_range(p, ft, dt, inv_mass_.data(), inv_inertia_.data(), v_half_.data(),
+                          omega_half_.data(), begin, end);
+    });
 }
 
 double kinetic_energy(const Particles& p) {

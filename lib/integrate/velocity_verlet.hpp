@@ -11,8 +11,8 @@ namespace fiberdem {
 class VelocityVerlet {
   public:
     /// First half: half kick and drift of every free sphere; leaves the predicted velocities in
-    /// p.velocity and p.angular_velocity for the force evaluation.
-    void kick_drift(Particles& p, const ForceTorque& ft, double dt);
+    /// p.velocity and p.angular_velocity for the force evaluation, and ft zeroed for it.
+    void kick_drift(Particles& p, ForceTorque& ft, double dt);
 
     /// Second half kick with the new forces. Returns the kinetic energy (translation + rotation)
     /// of the new state [J].

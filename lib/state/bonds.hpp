@@ -1,6 +1,8 @@
 #pragma once
 // Structure-of-arrays bond state (DESIGN.md §1): the two spheres, rest state, coefficients and
-// intact flag of every bond.
+// intact flag of every bond. Coefficients are shared: bonds between spheres of the same kinds
+// point into one small table (a fiber of one material has a single entry), which keeps the hot
+// loop's working set to the rest state and the sphere indices.
 
 #include <cstdint>
 #include <vector>
@@ -14,8 +16,9 @@ struct Bonds {
     std::vector<std::int32_t> i;
     std::vector<std::int32_t> j;
     std::vector<BondRest> rest;
-    std::vector<BondCoefficients> coeff;
-    std::vector<std::uint8_t> intact;  ///< 0 once broken; never restored
+    std::vector<std::uint32_t> kind;      ///< index into kinds
+    std::vector<BondCoefficients> kinds;  ///< distinct coefficient sets
+    std::vector<std::uint8_t> intact;     ///< 0 once broken; never restored
 
     std::size_t size() const { return i.size(); }
     std::size_t count_intact() const {
@@ -23,6 +26,12 @@ struct Bonds {
         for (auto f : intact) n += f;
         return n;
     }
+    const BondCoefficients& coeff(std::size_t b) const { return kinds[kind[b]]; }
+
+    /// Appends an intact bond. Coefficients that agree with an existing entry to 1e-12 (the
+    /// round-off of rest lengths computed from coordinates) share it; the rest length itself is
+    /// the bond's own (BondRest::s_0).
+    std::size_t add(std::int32_t a, std::int32_t b, const BondRest& r, const BondCoefficients& c);
 };
 
 /// Per-bond quantities for output, computed at output times only.

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "lib/contact/hertz_time_step.hpp"
+#include "lib/parallel.hpp"
 #include "lib/wall/wall_contact.hpp"
 
 namespace fiberdem {
@@ -55,54 +56,68 @@ TermEnergy PlaneWallTerm::compute_wall(std::size_t w, const Particles& p, ForceT
     const Vec3 axis_u = pose.direction_to_world(wall.axis);
     const Vec3 axis_v = normal.cross(axis_u);
 
-    TermEnergy total;
-    Vec3 force_on_wall = Vec3::Zero();
-    std::size_t contacts = 0;
-    for (std::size_t i = 0; i < p.size(); ++i) {
-        if (p.fixed[i]) continue;
-        const Vec3 d = p.position[i] - point;
-        const double h = d.dot(normal);  // signed distance from the plane
-        const double r = p.radius[i];
-        double delta = 0.0;
-        Vec3 n = normal;
-        if constexpr (!Bounded) {
-            delta = r - h;
-        } else {
-            if (std::abs(h) >= r) {
-                delta = 0.0;
+    // Spheres in blocks on the threads; each sphere writes only its own force and history.
+    struct Partial {
+        TermEnergy energy;
+        Vec3 force_on_wall = Vec3::Zero();
+        std::size_t contacts = 0;
+        Partial& operator+=(const Partial& o) {
+            energy += o.energy;
+            force_on_wall += o.force_on_wall;
+            contacts += o.contacts;
+            return *this;
+        }
+    };
+    const Partial sum = parallel_reduce<Partial>(p.size(), [&](std::size_t begin, std::size_t end) {
+        Partial part;
+        for (std::size_t i = begin; i < end; ++i) {
+            if (p.fixed[i]) continue;
+            const Vec3 d = p.position[i] - point;
+            const double h = d.dot(normal);  // signed distance from the plane
+            const double r = p.radius[i];
+            double delta = 0.0;
+            Vec3 n = normal;
+            if constexpr (!Bounded) {
+                delta = r - h;
             } else {
-                // Closest point of the plate: clamp the in-plane coordinates.
-                const double a = d.dot(axis_u), b = d.dot(axis_v);
-                const double a_c = std::clamp(a, -wall.half_u, wall.half_u);
-                const double b_c = std::clamp(b, -wall.half_v, wall.half_v);
-                if (a_c == a && b_c == b) {
-                    // Face: the side the centre is on.
-                    delta = r - std::abs(h);
-                    if (h < 0.0) n = -normal;
+                if (std::abs(h) >= r) {
+                    delta = 0.0;
                 } else {
-                    // Edge or corner.
-                    const Vec3 gap = d - a_c * axis_u - b_c * axis_v;
-                    const double dist = gap.norm();
-                    delta = r - dist;
-                    if (delta > 0.0) n = gap / dist;
+                    // Closest point of the plate: clamp the in-plane coordinates.
+                    const double a = d.dot(axis_u), b = d.dot(axis_v);
+                    const double a_c = std::clamp(a, -wall.half_u, wall.half_u);
+                    const double b_c = std::clamp(b, -wall.half_v, wall.half_v);
+                    if (a_c == a && b_c == b) {
+                        // Face: the side the centre is on.
+                        delta = r - std::abs(h);
+                        if (h < 0.0) n = -normal;
+                    } else {
+                        // Edge or corner.
+                        const Vec3 gap = d - a_c * axis_u - b_c * axis_v;
+                        const double dist = gap.norm();
+                        delta = r - dist;
+                        if (delta > 0.0) n = gap / dist;
+                    }
                 }
             }
+            if (delta <= 0.0) {
+                history[i] = Vec3::Zero();  // the contact opened: its history is gone
+                continue;
+            }
+            const WallContactOutcome o =
+                wall_contact(pairs_[w][p.material[i]], p, i, delta, n, wall.motion, ctx.time,
+                             history[i], ctx.dt, ft);
+            part.force_on_wall -= o.force_on_sphere;
+            part.energy.potential += o.energy;
+            part.energy.dissipation += o.dissipation;
+            part.energy.work += o.work_power;
+            ++part.contacts;
         }
-        if (delta <= 0.0) {
-            history[i] = Vec3::Zero();  // the contact opened: its history is gone
-            continue;
-        }
-        const WallContactOutcome o = wall_contact(pairs_[w][p.material[i]], p, i, delta, n,
-                                                  wall.motion, ctx.time, history[i], ctx.dt, ft);
-        force_on_wall -= o.force_on_sphere;
-        total.potential += o.energy;
-        total.dissipation += o.dissipation;
-        total.work += o.work_power;
-        ++contacts;
-    }
-    wall_force_[w] = force_on_wall;
-    wall_contacts_[w] = contacts;
-    return total;
+        return part;
+    });
+    wall_force_[w] = sum.force_on_wall;
+    wall_contacts_[w] = sum.contacts;
+    return sum.energy;
 }
 
 TermEnergy PlaneWallTerm::compute(const Particles& p, ForceTorque& ft, const StepContext& ctx) {

@@ -136,8 +136,8 @@ maxDistanceBond = 0.6e-3
     CHECK(m.bonds.size() == 15 + 40);
     for (std::size_t i = 0; i < 16; ++i) CHECK(m.particles.radius[i] == 1e-3);
     for (std::size_t i = 16; i < 57; ++i) CHECK(m.particles.radius[i] == 0.25e-3);
-    CHECK(m.bonds.coeff[0].s_max == Approx(2.2e-3));   // default 1.1 x the group's spacing
-    CHECK(m.bonds.coeff[20].s_max == Approx(0.6e-3));  // given
+    CHECK(m.bonds.coeff(0).s_max == Approx(2.2e-3));   // default 1.1 x the group's spacing
+    CHECK(m.bonds.coeff(20).s_max == Approx(0.6e-3));  // given
     CHECK(m.particles.position[15].isApprox(Vec3(0.03, 0, 0)));
 }
 

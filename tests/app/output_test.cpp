@@ -110,7 +110,8 @@ struct FourBonds {
         bonds.j = {1, 2, 4, 3};
         bonds.intact = {1, 0, 1, 1};
         bonds.rest.resize(4);
-        bonds.coeff.resize(4);
+        bonds.kind.assign(4, 0);
+        bonds.kinds.resize(1);
         observables.bond = {3, 0, 2};
         for (int k = 0; k < 3; ++k) {
             const double t = static_cast<double>(k);

@@ -4,6 +4,7 @@ add_executable(lib_tests
   bond/cohesion_fiber_bond_test.cpp
   bond/bond_creation_test.cpp
   bond/bond_term_test.cpp
+  bond/bond_lanes_test.cpp
   bond/bond_dynamics_test.cpp
   bond/bond_time_step_test.cpp
   contact/hertz_mindlin_test.cpp

@@ -17,3 +17,13 @@ foreach(t ${FIBERDEM_PY_TESTS})
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/${t}.py
                    $<TARGET_FILE:fiberdem> ${PROJECT_SOURCE_DIR})
 endforeach()
+
+# The benchmark driver and the machine-peak program on tiny sizes (bench/README.md, issue 7):
+# they must not rot. The speed itself is measured by bench/run.sh, not asserted here.
+add_test(NAME bench_tiny
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/bench_smoke_test.py tiny
+                 $<TARGET_FILE:fiberdem> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/bench_tiny_work)
+add_test(NAME peak_smoke
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/bench_smoke_test.py peak
+                 $<TARGET_FILE:fiberdem_peak>)
+set_tests_properties(bench_tiny peak_smoke PROPERTIES TIMEOUT 300)

@@ -48,21 +48,21 @@ TEST_CASE("bond creation: consecutive spheres are bonded with zero force when ke
         CHECK(bonds.i[b] == static_cast<std::int32_t>(b));
         CHECK(bonds.j[b] == static_cast<std::int32_t>(b + 1));
         const double s_0 = (helix_points[b + 1] - helix_points[b]).norm();
-        CHECK(bonds.coeff[b].s_0 == Approx(s_0).epsilon(round_off));
-        CHECK(bonds.coeff[b].s_max == 1.5e-3);
+        CHECK(bonds.coeff(b).s_0 == Approx(s_0).epsilon(round_off));
+        CHECK(bonds.coeff(b).s_max == 1.5e-3);
         // Coefficients from the two spheres' own materials.
         const BondSphere si{r, p.mass[b], p.inertia[b], materials[b % 2]};
         const BondSphere sj{r, p.mass[b + 1], p.inertia[b + 1], materials[(b + 1) % 2]};
         const BondCoefficients c = BondCoefficients::from_materials(si, sj, s_0, 1.5e-3);
-        CHECK(bonds.coeff[b].k_n == Approx(c.k_n).epsilon(round_off));
-        CHECK(bonds.coeff[b].d_t == Approx(c.d_t).epsilon(round_off));
+        CHECK(bonds.coeff(b).k_n == Approx(c.k_n).epsilon(round_off));
+        CHECK(bonds.coeff(b).d_t == Approx(c.d_t).epsilon(round_off));
     }
 
     ForceTorque ft;
     ft.reset(p.size());
     const TermEnergy e = accumulate_bond_forces<true, true>(p, bonds, ft);
-    const double k_n = bonds.coeff[0].k_n;
-    const double k_b = bonds.coeff[0].k_b;
+    const double k_n = bonds.coeff(0).k_n;
+    const double k_b = bonds.coeff(0).k_b;
     for (std::size_t k = 0; k < p.size(); ++k) {
         INFO("sphere " << k);
         CHECK(ft.force[k].norm() <= round_off * k_n * 1e-3);
@@ -91,8 +91,8 @@ TEST_CASE("bond creation: without keeping the shape a straight fiber is at rest"
     ft.reset(p.size());
     accumulate_bond_forces<true, true>(p, bonds, ft);
     for (std::size_t k = 0; k < p.size(); ++k) {
-        CHECK(ft.force[k].norm() <= round_off * bonds.coeff[0].k_n * 1e-3);
-        CHECK(ft.torque[k].norm() <= round_off * bonds.coeff[0].k_b);
+        CHECK(ft.force[k].norm() <= round_off * bonds.coeff(0).k_n * 1e-3);
+        CHECK(ft.torque[k].norm() <= round_off * bonds.coeff(0).k_b);
     }
 }
 
@@ -109,7 +109,7 @@ TEST_CASE("bond creation: a closed fiber also bonds the last sphere to the first
     REQUIRE(bonds.size() == static_cast<std::size_t>(n));
     CHECK(bonds.i.back() == n - 1);
     CHECK(bonds.j.back() == 0);
-    CHECK(bonds.coeff.back().s_0 == Approx(1.0e-3).epsilon(1e-12));
+    CHECK(bonds.rest.back().s_0 == Approx(1.0e-3).epsilon(1e-12));
 }
 
 TEST_CASE("bond creation: maxDistanceBond at or below the spacing is an error: no bond would form",

@@ -68,7 +68,7 @@ TEST_CASE("bond term: accumulate_bond_forces equals a plain loop over evaluate",
         const BondEnds ends{f.p.position[i],    f.p.position[j],         f.p.velocity[i],
                             f.p.velocity[j],    f.p.angular_velocity[i], f.p.angular_velocity[j],
                             f.p.orientation[i], f.p.orientation[j]};
-        const BondResult r = evaluate<true, true>(f.bonds.coeff[b], f.bonds.rest[b], ends);
+        const BondResult r = evaluate<true, true>(f.bonds.coeff(b), f.bonds.rest[b], ends);
         force[i] -= r.force_on_j;
         force[j] += r.force_on_j;
         torque[i] += r.torque_on_i;
@@ -106,7 +106,7 @@ TEST_CASE("bond term: the storage order of the bonds changes nothing", "[bond][t
     std::reverse(reversed.i.begin(), reversed.i.end());
     std::reverse(reversed.j.begin(), reversed.j.end());
     std::reverse(reversed.rest.begin(), reversed.rest.end());
-    std::reverse(reversed.coeff.begin(), reversed.coeff.end());
+    std::reverse(reversed.kind.begin(), reversed.kind.end());
     ForceTorque ft_r;
     ft_r.reset(f.p.size());
     const TermEnergy e_r = accumulate_bond_forces<true, true>(f.p, reversed, ft_r);
@@ -168,7 +168,7 @@ TEST_CASE("bond term: a bond pulled beyond s_max breaks for good and exerts noth
     ft.reset(p.size());
     accumulate_bond_forces<true, true>(p, bonds, ft);
     CHECK(bonds.intact[0] == 1);
-    CHECK(ft.force[1].x() == Approx(-bonds.coeff[0].k_n * 0.19e-3).epsilon(1e-10));
+    CHECK(ft.force[1].x() == Approx(-bonds.coeff(0).k_n * 0.19e-3).epsilon(1e-10));
 
     // Beyond s_max: broken, no force.
     p.position[1] = Vec3(1.21e-3, 0.0, 0.0);
@@ -201,6 +201,6 @@ TEST_CASE("bond term: observed bond quantities are those of evaluate", "[bond][t
     REQUIRE(o.bond.size() == 2);
     CHECK(o.strain[0] == Approx(0.0).margin(1e-14));
     CHECK(o.strain[1] == Approx(0.01).epsilon(1e-10));
-    CHECK(o.normal_force[1] == Approx(-bonds.coeff[1].k_n * 0.01e-3).epsilon(1e-10));
-    CHECK(o.energy[1] == Approx(0.5 * bonds.coeff[1].k_n * 1e-10).epsilon(1e-8));
+    CHECK(o.normal_force[1] == Approx(-bonds.coeff(1).k_n * 0.01e-3).epsilon(1e-10));
+    CHECK(o.energy[1] == Approx(0.5 * bonds.coeff(1).k_n * 1e-10).epsilon(1e-8));
 }

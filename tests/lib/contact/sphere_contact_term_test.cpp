@@ -159,7 +159,8 @@ TEST_CASE("neighbour list: the cell-list build finds exactly the brute-force pai
         bonds.intact.push_back(1);
     }
     bonds.rest.resize(bonds.i.size());
-    bonds.coeff.resize(bonds.i.size());
+    bonds.kind.assign(bonds.i.size(), 0);
+    bonds.kinds.resize(1);
     const double skin = 0.4e-3;
     NeighborList list(skin);
     list.build(p, bonded_exclusions(&bonds, p.size()));

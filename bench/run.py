@@ -1,0 +1,816 @@
+#!/usr/bin/python3
+"""fiberdem benchmark driver (issue 7, bench/README.md).
+
+Generates the benchmark scenes in a work folder, runs fiberdem (and LAMMPS on the fiber pile)
+interleaved, and prints Markdown tables of the medians: the main table (sizes x scenes x
+threads, LAMMPS side by side), the profile breakdown, and on request the scaling table (time per
+step against N), the lean-pipeline table and the machine peak (fiberdem_peak).
+
+    bench/run.sh                          # the default: 200x20 and 1000x50, 5,000 steps, 1 and 2 threads
+    bench/run.sh --tiny --no-lammps       # a smoke test (seconds)
+    bench/run.sh --no-main --scaling --lean --peak
+
+Raw numbers go to WORK/results.json, the tables to WORK/results.md (WORK: bench/work/).
+"""
+
+import argparse
+import datetime
+import hashlib
+import json
+import math
+import os
+import re
+import shutil
+import signal
+import statistics
+import subprocess
+import sys
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parent.parent
+BENCH = REPO / "bench"
+SCENES = ("fiber_pile", "chain")
+PROFILE_TERMS = ("bonds", "contacts", "walls", "neighbour search", "integration", "output", "other")
+# LAMMPS's timing sections mapped to the fiberdem profile terms; Modify holds the integrator, the
+# gravity fix and the floor (fix wall/gran), so LAMMPS's walls are inside "integration".
+LAMMPS_SECTIONS = {"Bond": "bonds", "Pair": "contacts", "Neigh": "neighbour search",
+                   "Modify": "integration", "Output": "output", "Comm": "other", "Other": "other"}
+LAMMPS_LOOP = re.compile(r"Loop time of (\S+) on (\d+) procs for (\d+) steps with (\d+) atoms")
+LAMMPS_BUILDS = re.compile(r"Neighbor list builds = (\d+)")
+
+
+class BenchError(Exception):
+    pass
+
+
+def log(msg):
+    print(msg, file=sys.stderr, flush=True)
+
+
+# --- running a child with its own rusage ----------------------------------------------------------
+
+def spawn(cmd, stdout_path, stderr_path, env=None, cwd=None):
+    """Runs cmd to completion; returns (exit code, peak RSS in KiB).
+
+    os.wait4 gives the rusage of exactly this child: RUSAGE_CHILDREN only grows as the maximum over
+    all children waited for so far, so it cannot tell a small run after a large one."""
+    with open(stdout_path, "wb") as out, open(stderr_path, "wb") as err:
+        pid = os.fork()
+        if pid == 0:  # the child: redirect, chdir, exec; never return into Python
+            try:
+                os.dup2(out.fileno(), 1)
+                os.dup2(err.fileno(), 2)
+                if cwd is not None:
+                    os.chdir(cwd)
+                os.execvpe(cmd[0], cmd, env if env is not None else os.environ)
+            except BaseException as e:  # report any exec failure, then leave
+                os.write(2, f"exec {cmd[0]}: {e}\n".encode())
+            os._exit(127)
+    _, status, usage = os.wait4(pid, 0)
+    return os.waitstatus_to_exitcode(status), usage.ru_maxrss
+
+
+def describe_exit(code):
+    if code < 0:
+        try:
+            return f"killed by {signal.Signals(-code).name}"
+        except ValueError:
+            return f"killed by signal {-code}"
+    return f"exit code {code}"
+
+
+def tail(path, lines=15):
+    try:
+        text = Path(path).read_text(errors="replace").splitlines()
+    except OSError:
+        return ""
+    return "\n".join("    " + l for l in text[-lines:])
+
+
+def run_checked(what, cmd, rundir, env=None):
+    rundir.mkdir(parents=True, exist_ok=True)
+    so, se = rundir / "stdout.txt", rundir / "stderr.txt"
+    code, rss = spawn(cmd, so, se, env=env)
+    if code != 0:
+        raise BenchError(f"{what} failed ({describe_exit(code)}):\n  {' '.join(map(str, cmd))}\n"
+                         f"  last lines of {se}:\n{tail(se)}\n  last lines of {so}:\n{tail(so)}")
+    return rss
+
+
+# --- helpers -----------------------------------------------------------------------------------------
+
+def parse_size(s):
+    m = re.fullmatch(r"\s*(\d+)\s*[xX]\s*(\d+)\s*", s)
+    if not m or int(m.group(1)) < 1 or int(m.group(2)) < 2:
+        raise argparse.ArgumentTypeError(f"size {s!r}: expected NFxNS (fibers x spheres per fiber, "
+                                          "NS >= 2), e.g. 200x20")
+    return int(m.group(1)), int(m.group(2))
+
+
+def csv_list(conv):
+    def parse(s):
+        try:
+            return [conv(x) for x in s.split(",") if x.strip()]
+        except (ValueError, argparse.ArgumentTypeError) as e:
+            raise argparse.ArgumentTypeError(str(e))
+    return parse
+
+
+def positive_int(s):
+    v = int(s)
+    if v < 1:
+        raise argparse.ArgumentTypeError(f"{s}: must be >= 1")
+    return v
+
+
+def size_name(size):
+    return f"{size[0]}x{size[1]}"
+
+
+def finite_positive(x):
+    return isinstance(x, (int, float)) and math.isfinite(x) and x > 0
+
+
+def median(values):
+    values = [v for v in values if v is not None]
+    return statistics.median(values) if values else None
+
+
+def sha(path):
+    return hashlib.sha256(Path(path).read_bytes()).hexdigest()[:16]
+
+
+def fmt(x, kind="g"):
+    """Formats a table cell; None (a key the binary did not report) prints as '-'."""
+    if x is None:
+        return "-"
+    if kind == "int":
+        return f"{int(round(x)):,}"
+    if kind == "sci":
+        return f"{x:.3g}" if abs(x) < 1e4 else f"{x:.3e}".replace("e+0", "e").replace("e+", "e")
+    if kind == "pct":
+        return f"{100 * x:.1f} %"
+    if kind == "f2":
+        return f"{x:.2f}"
+    if kind == "f1":
+        return f"{x:.1f}"
+    if kind == "s":
+        return f"{x:.4g}"
+    return f"{x:.3g}"
+
+
+def md_table(header, rows):
+    out = ["| " + " | ".join(header) + " |", "|" + "|".join("---" for _ in header) + "|"]
+    out += ["| " + " | ".join(str(c) for c in r) + " |" for r in rows]
+    return "\n".join(out)
+
+
+def machine_info():
+    info = {"date": datetime.datetime.now().astimezone().isoformat(timespec="seconds"),
+            "cores": os.cpu_count()}
+    try:
+        for line in subprocess.run(["lscpu"], capture_output=True, text=True).stdout.splitlines():
+            if line.startswith("Model name:"):
+                info["cpu"] = line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    info["load_average_start"] = list(os.getloadavg())
+    return info
+
+
+# --- fiberdem and LAMMPS -----------------------------------------------------------------------------
+
+class Fiberdem:
+    def __init__(self, path):
+        self.path = Path(path).resolve()
+        if not self.path.is_file() or not os.access(self.path, os.X_OK):
+            raise BenchError(f"fiberdem binary not found or not executable: {self.path}\n"
+                             "  build it (scripts/build.sh) or pass --fiberdem PATH")
+        p = subprocess.run([str(self.path), "--version"], capture_output=True, text=True)
+        if p.returncode != 0:
+            raise BenchError(f"{self.path} --version failed: {p.stderr.strip()}")
+        self.version = p.stdout.strip()
+        helptext = subprocess.run([str(self.path), "run", "--help"], capture_output=True,
+                                  text=True).stdout
+        # The flags arrive with the engine work of issue 7; an older binary still benches.
+        self.has_threads = "--threads" in helptext
+        self.has_profile = "--profile" in helptext
+
+    def baseline_rss(self, workdir):
+        """Peak RSS of the empty process (KiB): the median of three `fiberdem --version`."""
+        d = workdir / "runs" / "baseline_fiberdem"
+        return median([run_checked("fiberdem --version", [str(self.path), "--version"], d)
+                       for _ in range(3)])
+
+    def run(self, scene_file, rundir, steps, threads, profile):
+        out = rundir / "out"
+        cmd = [str(self.path), "run", str(scene_file), "--out", str(out), "--steps", str(steps),
+               "--quiet"]
+        if threads is not None:
+            cmd += ["--threads", str(threads)]
+        if profile:
+            cmd += ["--profile"]
+        rss = run_checked(f"fiberdem run {scene_file.name} ({rundir.name})", cmd, rundir)
+        try:
+            info = json.loads((out / "run.json").read_text())
+        except (OSError, ValueError) as e:
+            raise BenchError(f"{out / 'run.json'}: cannot read: {e}")
+        if info.get("status") != "completed":
+            raise BenchError(f"{out / 'run.json'}: status {info.get('status')!r}, not 'completed'")
+        return parse_run_json(info, rss)
+
+
+def parse_run_json(info, rss_kib):
+    """The numbers of one run from run.json: "performance" when the binary writes it, the older
+    top-level keys and timings_s otherwise; missing keys stay None."""
+    perf = info.get("performance") or {}
+    timings = info.get("timings_s") or {}
+    r = {
+        "threads": perf.get("threads"),
+        "loop_s": perf.get("loop_s", timings.get("loop")),
+        "steps": perf.get("steps", info.get("steps")),
+        "spheres": perf.get("spheres", info.get("spheres")),
+        "bonds": perf.get("bonds", info.get("intact_bonds")),
+        "bonds_start": info.get("bonds"),
+        "sphere_steps_per_s": perf.get("sphere_steps_per_s", timings.get("sphere_steps_per_s")),
+        "bond_updates": perf.get("bond_updates"),
+        "contact_updates": perf.get("contact_updates"),
+        "wall_contact_updates": perf.get("wall_contact_updates"),
+        "contacts_end": perf.get("contacts_end"),
+        "neighbor_builds": perf.get("neighbor_builds"),
+        "profile_s": perf.get("profile_s"),
+        "peak_rss_kib": rss_kib,
+        "pipeline": [(t.get("term"), t.get("what")) for t in info.get("pipeline", [])],
+    }
+    if r["sphere_steps_per_s"] is None and finite_positive(r["loop_s"]) and r["spheres"] and r["steps"]:
+        r["sphere_steps_per_s"] = r["spheres"] * r["steps"] / r["loop_s"]
+    return r
+
+
+def find_lammps(want, notes):
+    if not want:
+        return None
+    lmp = shutil.which("lmp")
+    if lmp is None:
+        script = REPO / "scripts" / "install-deps.sh"
+        log(f"LAMMPS (lmp) not found: running {script} --bench")
+        p = subprocess.run([str(script), "--bench"])
+        if p.returncode != 0:
+            log(f"  install-deps.sh --bench failed ({describe_exit(p.returncode)})")
+        lmp = shutil.which("lmp")
+    if lmp is None:
+        notes.append("LAMMPS (lmp) is not installed and scripts/install-deps.sh --bench did not "
+                     "install it: the LAMMPS rows are skipped.")
+        log("note: " + notes[-1])
+    return lmp
+
+
+class Lammps:
+    def __init__(self, path):
+        self.path = path
+        self.input = BENCH / "lammps" / "in.fiber_pile"
+        # One MPI rank and one OpenMP thread: the single-core reference.
+        self.env = dict(os.environ, OMP_NUM_THREADS="1")
+        self.version = None
+
+    def baseline_rss(self, workdir):
+        d = workdir / "runs" / "baseline_lammps"
+        cmd = [self.path, "-in", "/dev/null", "-log", "none", "-echo", "none", "-screen", "none"]
+        return median([run_checked("lmp on an empty input", cmd, d, env=self.env)
+                       for _ in range(3)])
+
+    def run(self, data_file, rundir, steps):
+        screen = rundir / "screen.txt"
+        cmd = [self.path, "-in", str(self.input), "-var", "data", str(data_file), "-var", "steps",
+               str(steps), "-log", "none", "-echo", "none", "-screen", str(screen)]
+        rss = run_checked(f"LAMMPS {rundir.name}", cmd, rundir, env=self.env)
+        text = screen.read_text(errors="replace")
+        m = LAMMPS_LOOP.search(text)
+        if not m:
+            raise BenchError(f"{screen}: no 'Loop time of ... on 1 procs for N steps with A atoms' "
+                             f"line:\n{tail(screen)}")
+        v = re.search(r"LAMMPS \(([^)]*)\)", text)
+        self.version = v.group(1) if v else self.version
+        loop, procs, nsteps, atoms = float(m.group(1)), int(m.group(2)), int(m.group(3)), int(m.group(4))
+        builds = LAMMPS_BUILDS.search(text)
+        sections = {}
+        for line in text[m.end():].splitlines():
+            cells = [c.strip() for c in line.split("|")]
+            if len(cells) >= 3 and cells[0] in LAMMPS_SECTIONS:
+                try:
+                    sections[cells[0]] = float(cells[2])  # the "avg time" column
+                except ValueError:
+                    pass
+        profile = {}
+        for sec, t in sections.items():
+            profile[LAMMPS_SECTIONS[sec]] = profile.get(LAMMPS_SECTIONS[sec], 0.0) + t
+        nbonds = lammps_bond_count(data_file)
+        return {"threads": procs, "loop_s": loop, "steps": nsteps, "spheres": atoms,
+                "bonds": nbonds, "bonds_start": nbonds,
+                "sphere_steps_per_s": atoms * nsteps / loop if loop > 0 else None,
+                # The Bond section holds the harmonic bonds and the cosine angles.
+                "bond_updates": nbonds * nsteps if nbonds else None,
+                "contact_updates": None, "wall_contact_updates": None, "contacts_end": None,
+                "neighbor_builds": int(builds.group(1)) if builds else None,
+                "profile_s": profile or None, "peak_rss_kib": rss, "pipeline": []}
+
+
+def lammps_bond_count(data_file):
+    with open(data_file) as f:
+        for line in f:
+            m = re.fullmatch(r"\s*(\d+)\s+bonds\s*", line)
+            if m:
+                return int(m.group(1))
+            if line.strip() == "Atoms # hybrid":
+                break
+    return None
+
+
+# --- scenes ------------------------------------------------------------------------------------------
+
+def generate(workdir, scene, size, seed, lammps):
+    """WORK/scenes/SCENE_NFxNS/ with fibers.csv (and data.fiber_pile) and a copy of the scene; the
+    fibers are regenerated only when the size, seed or generator changed."""
+    d = workdir / "scenes" / f"{scene}_{size_name(size)}"
+    d.mkdir(parents=True, exist_ok=True)
+    gen = BENCH / "fiber_pile" / "make_fibers.py"
+    stamp = {"nf": size[0], "ns": size[1], "seed": seed, "lammps": bool(lammps), "make_fibers": sha(gen)}
+    stamp_file = d / "generated.json"
+    fresh = (d / "fibers.csv").exists() and (not lammps or (d / "data.fiber_pile").exists())
+    if not fresh or not stamp_file.exists() or json.loads(stamp_file.read_text()) != stamp:
+        cmd = [sys.executable, str(gen), str(size[0]), str(size[1]), "--seed", str(seed),
+               "--out", str(d)] + (["--lammps"] if lammps else [])
+        p = subprocess.run(cmd, capture_output=True, text=True)
+        if p.returncode != 0:
+            raise BenchError(f"make_fibers.py failed for {scene} {size_name(size)}:\n{p.stderr}")
+        stamp_file.write_text(json.dumps(stamp))
+    src = BENCH / scene / "scene.toml"
+    if not src.exists():
+        raise BenchError(f"no scene file {src}")
+    shutil.copyfile(src, d / "scene.toml")
+    return d
+
+
+def set_key(text, table, key, value):
+    """Sets `key = value` in [table] of a TOML text: replaces the key, or adds it under the table
+    header, or appends the table."""
+    lines = text.splitlines()
+    header = re.compile(r"\s*\[\s*" + re.escape(table) + r"\s*\]\s*(#.*)?$")
+    start = next((i for i, l in enumerate(lines) if header.match(l)), None)
+    if start is None:
+        return text.rstrip("\n") + f"\n\n[{table}]\n{key} = {value}\n"
+    end = next((i for i in range(start + 1, len(lines)) if lines[i].lstrip().startswith("[")),
+               len(lines))
+    keyline = re.compile(r"\s*" + re.escape(key) + r"\s*=")
+    for i in range(start + 1, end):
+        if keyline.match(lines[i]):
+            lines[i] = f"{key} = {value}"
+            return "\n".join(lines) + "\n"
+    lines.insert(start + 1, f"{key} = {value}")
+    return "\n".join(lines) + "\n"
+
+
+FAR_WALL = ('\n[[walls]]\ntype = "plane"\npoint = [0.0, 0.0, -10.0]\nnormal = [0.0, 0.0, 1.0]\n'
+            'material = "fiber"\n')
+# A wall's material needs the contact keys; the values of the fiber pile.
+CONTACT_KEYS = {"youngsModulus": "1.0e7", "poissonsRatio": "0.3", "coefficientRestitution": "0.5",
+                "coefficientFriction": "0.5"}
+
+
+def lean_variants(chain_dir, pile_dir):
+    """(name, reference name, scene file) of the lean-pipeline study, written next to the fibers."""
+    chain = (chain_dir / "scene.toml").read_text()
+    pile = (pile_dir / "scene.toml").read_text()
+    wall = chain
+    for k, v in CONTACT_KEYS.items():
+        if not re.search(r"^\s*" + k + r"\s*=", wall, re.M):
+            wall = set_key(wall, "materials.fiber", k, v)
+    wall = wall.rstrip("\n") + "\n" + FAR_WALL
+    undamped = set_key(set_key(chain, "materials.fiber", "fiberNormalDampingRatio", "0.0"),
+                       "materials.fiber", "fiberTangentialDampingRatio", "0.0")
+    variants = [
+        ("(a) chain", "(a) chain", chain_dir, chain),
+        ("(b) chain + far unused wall", "(a) chain", chain_dir, wall),
+        ("(c) chain, damping off", "(a) chain", chain_dir, undamped),
+        ("(d) chain, bending off", "(a) chain", chain_dir, set_key(chain, "simulation", "bending", "false")),
+        ("(e) chain, sphere_sphere off", "(a) chain", chain_dir,
+         set_key(chain, "contacts", "sphere_sphere", '"off"')),
+        ("(f) pile", "(f) pile", pile_dir, pile),
+        ("(g) pile, sphere_sphere off", "(f) pile", pile_dir,
+         set_key(pile, "contacts", "sphere_sphere", '"off"')),
+    ]
+    out = []
+    for name, ref, d, text in variants:
+        f = d / f"lean_{name[1]}.toml"
+        f.write_text(f"# bench/run.py --lean variant {name}\n" + text)
+        out.append((name, ref, f))
+    return out
+
+
+# --- the benchmark -----------------------------------------------------------------------------------
+
+class Bench:
+    def __init__(self, args, fiberdem, lammps):
+        self.a, self.fd, self.lmp = args, fiberdem, lammps
+        self.work = args.work
+        self.runs = []  # every single run, raw
+        self.count = 0
+
+    def thread_list(self):
+        if self.fd.has_threads:
+            return list(self.a.threads)
+        return [None]  # the binary's own default
+
+    def profile_flag(self):
+        return self.a.profile and self.fd.has_profile
+
+    def fiberdem_run(self, section, label, scene_file, steps, threads, rep, extra=None):
+        rundir = self.work / "runs" / section / (label.replace(" ", "_") + f"_T{threads or 'default'}")
+        r = self.fd.run(scene_file, rundir, steps, threads, self.profile_flag())
+        r.update({"section": section, "program": "fiberdem", "case": label, "rep": rep,
+                  "threads_requested": threads, **(extra or {})})
+        self.check_run(r, rundir)
+        self.runs.append(r)
+        self.count += 1
+        log(f"  [{self.count}] {section} {label} T{threads or 'default'} rep {rep + 1}: loop "
+            f"{r['loop_s']:.4g} s, {r['sphere_steps_per_s']:.3g} sphere-steps/s, "
+            f"peak RSS {r['peak_rss_kib'] / 1024:.1f} MiB")
+        return r
+
+    def lammps_run(self, section, label, data_file, steps, rep, extra=None):
+        rundir = self.work / "runs" / section / (label.replace(" ", "_") + "_lammps")
+        r = self.lmp.run(data_file, rundir, steps)
+        r.update({"section": section, "program": "lammps", "case": label, "rep": rep,
+                  "threads_requested": 1, **(extra or {})})
+        self.check_run(r, rundir)
+        self.runs.append(r)
+        self.count += 1
+        log(f"  [{self.count}] {section} {label} LAMMPS rep {rep + 1}: loop {r['loop_s']:.4g} s, "
+            f"{r['sphere_steps_per_s']:.3g} sphere-steps/s")
+        return r
+
+    @staticmethod
+    def check_run(r, rundir):
+        for k in ("loop_s", "sphere_steps_per_s", "spheres", "steps"):
+            if not finite_positive(r.get(k)):
+                raise BenchError(f"run in {rundir}: {k} = {r.get(k)!r}, expected a finite positive "
+                                 "number")
+
+    # Main table: per size, repetition-outer so that load drift hits every program alike.
+    def main(self):
+        a = self.a
+        for size in a.sizes:
+            dirs = {s: generate(self.work, s, size, a.seed, s == "fiber_pile" and self.lmp)
+                    for s in a.scenes}
+            for rep in range(a.repeat):
+                for scene in a.scenes:
+                    for t in self.thread_list():
+                        self.fiberdem_run("main", f"{scene} {size_name(size)}", dirs[scene] / "scene.toml",
+                                          a.steps, t, rep, {"scene": scene, "size": size_name(size)})
+                    if scene == "fiber_pile" and self.lmp:
+                        self.lammps_run("main", f"{scene} {size_name(size)}", dirs[scene] / "data.fiber_pile",
+                                        a.steps, rep, {"scene": scene, "size": size_name(size)})
+
+    def medians(self, section):
+        """One summary per (case, program, threads): the median of every number over the repeats."""
+        groups = {}
+        for r in self.runs:
+            if r["section"] == section:
+                groups.setdefault((r["case"], r["program"], r["threads_requested"]), []).append(r)
+        out = []
+        for (case, program, threads), rs in groups.items():
+            s = {"case": case, "program": program, "threads_requested": threads, "repeats": len(rs),
+                 "scene": rs[0].get("scene"), "size": rs[0].get("size"), "variant": rs[0].get("variant"),
+                 "reference": rs[0].get("reference"), "pipeline": rs[0]["pipeline"]}
+            for k in ("threads", "steps", "spheres", "bonds", "bonds_start"):
+                s[k] = rs[0][k]
+            for k in ("loop_s", "bond_updates", "contact_updates", "wall_contact_updates",
+                      "contacts_end", "neighbor_builds", "peak_rss_kib"):
+                s[k] = median([r[k] for r in rs])
+            s["sphere_steps_per_s"] = s["spheres"] * s["steps"] / s["loop_s"]
+            s["ns_per_bond_update"] = median([ns_per(r, "bonds", "bond_updates") for r in rs])
+            s["ns_per_contact"] = median([ns_per(r, "contacts", "contact_updates") for r in rs])
+            s["profile_share"] = {t: median([share(r, t) for r in rs]) for t in PROFILE_TERMS}
+            if not any(v is not None for v in s["profile_share"].values()):
+                s["profile_share"] = None
+            out.append(s)
+        return out
+
+
+def ns_per(r, term, count):
+    p = r.get("profile_s") or {}
+    if p.get(term) is None or not r.get(count):
+        return None
+    return 1e9 * p[term] / r[count]
+
+
+def share(r, term):
+    p = r.get("profile_s") or {}
+    if p.get(term) is None or not finite_positive(r.get("loop_s")):
+        return None
+    return p[term] / r["loop_s"]
+
+
+def rss_per_sphere(s, baseline_kib):
+    if s["peak_rss_kib"] is None or baseline_kib is None:
+        return None
+    return (s["peak_rss_kib"] - baseline_kib) * 1024.0 / s["spheres"]
+
+
+def thread_label(s):
+    if s["program"] == "lammps":
+        return "1"
+    if s["threads_requested"] is not None:
+        return str(s["threads_requested"])
+    return f"{s['threads']} (default)" if s["threads"] is not None else "default"
+
+
+def main_tables(summ, base_fd, base_lmp):
+    by = {(s["case"], s["program"], s["threads_requested"]): s for s in summ}
+    rows = []
+    header = ["scene", "spheres", "bonds", "steps", "threads", "loop s", "sphere-steps/s",
+              "ns/bond update", "ns/contact", "contacts/sphere", "nbr rebuilds", "RSS B/sphere",
+              "speed-up vs 1T", "ratio to LAMMPS"]
+    for s in summ:
+        lmp = by.get((s["case"], "lammps", 1))
+        one = by.get((s["case"], "fiberdem", 1))
+        if s["program"] == "lammps":
+            name, base = f"{s['scene']} (LAMMPS)", base_lmp
+            speedup, ratio = "-", "1.00"
+        else:
+            name, base = s["scene"], base_fd
+            t = s["threads_requested"]
+            speedup = (fmt(s["sphere_steps_per_s"] / one["sphere_steps_per_s"], "f2")
+                       if one is not None and t not in (None, 1) else "-")
+            ratio = (fmt(s["sphere_steps_per_s"] / lmp["sphere_steps_per_s"], "f2")
+                     if lmp is not None and s["scene"] == "fiber_pile" else "-")
+        s["rss_bytes_per_sphere"] = rss_per_sphere(s, base)
+        s["speedup_vs_1T"] = None if speedup == "-" else float(speedup)
+        s["ratio_to_lammps"] = None if ratio == "-" else float(ratio)
+        cps = s["contacts_end"] / s["spheres"] if s["contacts_end"] is not None else None
+        rows.append([name, fmt(s["spheres"], "int"), fmt(s["bonds"], "int"), fmt(s["steps"], "int"),
+                     thread_label(s), fmt(s["loop_s"], "s"), fmt(s["sphere_steps_per_s"], "sci"),
+                     fmt(s["ns_per_bond_update"], "f1"), fmt(s["ns_per_contact"], "f1"),
+                     fmt(cps, "f2"), fmt(s["neighbor_builds"], "int"),
+                     fmt(s["rss_bytes_per_sphere"], "int"), speedup, ratio])
+    t1 = md_table(header, rows)
+    prow = []
+    for s in summ:
+        p = s["profile_share"]
+        if p is None:
+            continue
+        covered = sum(v for v in p.values() if v is not None)
+        name = f"{s['scene']} (LAMMPS)" if s["program"] == "lammps" else s["scene"]
+        prow.append([name, fmt(s["spheres"], "int"), thread_label(s)]
+                    + [fmt(p[t], "pct") for t in PROFILE_TERMS] + [fmt(covered, "pct")])
+    t2 = (md_table(["scene", "spheres", "threads"] + list(PROFILE_TERMS) + ["sum"], prow)
+          if prow else "(no profile: the binary has no --profile, or --no-profile)")
+    return t1, t2
+
+
+# --- scaling, lean, peak -----------------------------------------------------------------------------
+
+def run_scaling(bench):
+    a = bench.a
+    dirs = {size: generate(bench.work, "fiber_pile", size, a.seed, False) for size in a.scaling_sizes}
+    t = 1 if bench.fd.has_threads else None
+    for rep in range(a.repeat):
+        for size in a.scaling_sizes:
+            bench.fiberdem_run("scaling", f"fiber_pile {size_name(size)}", dirs[size] / "scene.toml",
+                               a.scaling_steps, t, rep, {"scene": "fiber_pile", "size": size_name(size)})
+    summ = sorted(bench.medians("scaling"), key=lambda s: s["spheres"])
+    rows = []
+    first = None
+    for s in summ:
+        ns = 1e9 * s["loop_s"] / (s["spheres"] * s["steps"])
+        s["ns_per_sphere_step"] = ns
+        s["us_per_step"] = 1e6 * s["loop_s"] / s["steps"]
+        first = first or ns
+        rows.append([s["size"], fmt(s["spheres"], "int"), fmt(s["steps"], "int"), fmt(s["loop_s"], "s"),
+                     fmt(ns, "f1"), fmt(s["us_per_step"], "s"), fmt(ns / first, "f2"),
+                     fmt(s["neighbor_builds"], "int")])
+    return summ, md_table(["size", "spheres", "steps", "loop s", "ns/sphere-step", "µs/step",
+                           "ns/sphere-step ÷ smallest", "nbr rebuilds"], rows)
+
+
+def pipeline_label(term, what):
+    """A term's name; the bond term also with its parts (bending, damping), which the lean study
+    switches off."""
+    if term and "bond" in term and what and ": " in what:
+        return f"{term} ({what.split(': ', 1)[1]})"
+    return term or "?"
+
+
+def run_lean(bench):
+    a = bench.a
+    chain = generate(bench.work, "chain", a.lean_size, a.seed, False)
+    pile = generate(bench.work, "fiber_pile", a.lean_size, a.seed, False)
+    variants = lean_variants(chain, pile)
+    t = 1 if bench.fd.has_threads else None
+    for rep in range(a.repeat):
+        for name, ref, f in variants:
+            bench.fiberdem_run("lean", name, f, a.steps, t, rep,
+                               {"scene": name, "size": size_name(a.lean_size), "variant": name,
+                                "reference": ref})
+    summ = bench.medians("lean")
+    by = {s["variant"]: s for s in summ}
+    rows = []
+    for s in summ:
+        ref = by.get(s["reference"])
+        s["ratio_to_reference"] = s["sphere_steps_per_s"] / ref["sphere_steps_per_s"] if ref else None
+        terms = ", ".join(pipeline_label(term, what) for term, what in s["pipeline"])
+        rows.append([s["variant"], terms, fmt(s["loop_s"], "s"), fmt(s["sphere_steps_per_s"], "sci"),
+                     fmt(s["ratio_to_reference"], "f2") + f" (to {s['reference'][:3]})"])
+    return summ, md_table(["variant", "pipeline terms", "loop s", "sphere-steps/s",
+                           "speed ratio"], rows)
+
+
+PEAK_ROWS = [("fma_scalar_gflops", "FMA, scalar", "GFLOP/s"),
+             ("fma_avx2_gflops", "FMA, AVX2", "GFLOP/s"),
+             ("triad_memory_gbs", "triad, memory", "GB/s"),
+             ("triad_4mib_gbs", "triad, 4 MiB", "GB/s"),
+             ("triad_256kib_gbs", "triad, 256 KiB", "GB/s")]
+
+
+def run_peak(bench):
+    a = bench.a
+    exe = Path(a.peak_binary) if a.peak_binary else bench.fd.path.parent / "bench" / "fiberdem_peak"
+    if not exe.is_file():
+        raise BenchError(f"fiberdem_peak not found at {exe}: build the target fiberdem_peak "
+                         "(cmake --build BUILD --target fiberdem_peak) or pass --peak-binary PATH")
+    results = {}
+    for t in (1, 2):
+        d = bench.work / "runs" / "peak"
+        jf = d / f"peak_{t}T.json"
+        cmd = [str(exe), "--threads", str(t), "--json", str(jf)] + (["--quick"] if a.tiny else [])
+        run_checked(f"fiberdem_peak --threads {t}", cmd, d / f"{t}T")
+        try:
+            results[t] = json.loads(jf.read_text())
+        except (OSError, ValueError) as e:
+            raise BenchError(f"{jf}: cannot read: {e}")
+        for key, _, _ in PEAK_ROWS:
+            v = results[t].get(key)
+            if v is not None and not finite_positive(v):
+                raise BenchError(f"fiberdem_peak --threads {t}: {key} = {v}, not a positive number")
+        log(f"  peak {t}T: " + ", ".join(f"{k} {results[t].get(k)}" for k, _, _ in PEAK_ROWS))
+    rows = [[label, fmt(results[1].get(k), "f1"), fmt(results[2].get(k), "f1"), unit]
+            for k, label, unit in PEAK_ROWS]
+    return results, md_table(["measure", "1 core", "2 cores (together)", "unit"], rows)
+
+
+def small_run_rss(a, fd):
+    """Peak RSS (KiB) of a 100-sphere pile for one step: what a run costs beyond `--version` for the
+    code and libraries it touches (output writers), independent of N; in results.json only, to
+    judge the per-sphere figure of the small scenes."""
+    d = generate(a.work, "fiber_pile", (10, 10), a.seed, False)
+    rundir = a.work / "runs" / "baseline_fiberdem_10x10"
+    return fd.run(d / "scene.toml", rundir, 1, None, False)["peak_rss_kib"]
+
+
+# --- main --------------------------------------------------------------------------------------------
+
+def parse_args(argv):
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--fiberdem", default=str(REPO / "build" / "fiberdem"),
+                    help="the fiberdem binary (default: <repo>/build/fiberdem)")
+    ap.add_argument("--work", type=Path, default=BENCH / "work",
+                    help="work folder for scenes, runs and results (default: bench/work)")
+    ap.add_argument("--sizes", type=csv_list(parse_size), default=[(200, 20), (1000, 50)],
+                    help="NFxNS list (default: 200x20,1000x50)")
+    ap.add_argument("--steps", type=positive_int, default=None, help="steps per run (default 5000)")
+    ap.add_argument("--threads", type=csv_list(positive_int), default=[1, 2],
+                    help="thread counts (default: 1,2)")
+    ap.add_argument("--repeat", type=positive_int, default=None, help="repetitions (default 3)")
+    ap.add_argument("--scenes", type=csv_list(str), default=list(SCENES),
+                    help="scenes (default: fiber_pile,chain)")
+    ap.add_argument("--seed", type=int, default=1, help="make_fibers.py seed (default 1)")
+    ap.add_argument("--no-lammps", action="store_true", help="skip the LAMMPS runs")
+    ap.add_argument("--tiny", action="store_true",
+                    help="sizes 10x10, steps 50, repeat 1 (also for --scaling, --lean, --peak): a smoke test")
+    ap.add_argument("--no-main", action="store_true", help="skip the main table")
+    ap.add_argument("--scaling", action="store_true",
+                    help="also the pile at 4,000 ... 200,000 spheres on 1 thread: time per step against N")
+    ap.add_argument("--scaling-steps", type=positive_int, default=None,
+                    help="steps of the scaling runs (default 500)")
+    ap.add_argument("--lean", action="store_true", help="also the lean-pipeline table")
+    ap.add_argument("--peak", action="store_true", help="also the machine peak (fiberdem_peak)")
+    ap.add_argument("--peak-binary", default=None,
+                    help="fiberdem_peak (default: bench/fiberdem_peak next to the fiberdem binary)")
+    prof = ap.add_mutually_exclusive_group()
+    prof.add_argument("--profile", dest="profile", action="store_true", default=True,
+                      help="pass --profile to fiberdem (default)")
+    prof.add_argument("--no-profile", dest="profile", action="store_false")
+    a = ap.parse_args(argv)
+    if a.tiny:
+        a.sizes = [(10, 10)]
+        a.steps = a.steps or 50
+        a.repeat = a.repeat or 1
+        a.scaling_sizes = [(10, 10), (20, 10), (40, 10)]
+        a.scaling_steps = a.scaling_steps or 50
+        a.lean_size = (10, 10)
+    else:
+        a.scaling_sizes = [(200, 20), (250, 50), (1000, 50), (4000, 50)]
+        a.lean_size = (200, 20)
+    a.steps = a.steps or 5000
+    a.repeat = a.repeat or 3
+    a.scaling_steps = a.scaling_steps or 500
+    for s in a.scenes:
+        if s not in SCENES:
+            ap.error(f"--scenes: unknown scene {s!r}; the scenes are {', '.join(SCENES)}")
+    if not a.scenes or not a.sizes or not a.threads:
+        ap.error("--scenes, --sizes and --threads need at least one entry")
+    a.work = a.work.resolve()
+    return a
+
+
+def main(argv=None):
+    a = parse_args(sys.argv[1:] if argv is None else argv)
+    a.work.mkdir(parents=True, exist_ok=True)
+    notes = []
+    results = {"machine": machine_info(), "args": {k: (str(v) if isinstance(v, Path) else v)
+                                                   for k, v in vars(a).items()}, "notes": notes}
+    md = [f"# fiberdem benchmark, {results['machine']['date']}",
+          f"{results['machine'].get('cpu', '?')}, {results['machine']['cores']} cores"]
+    bench = None
+    status = 0
+    try:
+        fd = Fiberdem(a.fiberdem)
+        results["fiberdem"] = {"path": str(fd.path), "version": fd.version,
+                               "has_threads": fd.has_threads, "has_profile": fd.has_profile}
+        if not fd.has_threads:
+            notes.append(f"{fd.path} has no --threads flag: each case ran once at the binary's "
+                         "default thread count; no speed-up column.")
+        if a.profile and not fd.has_profile:
+            notes.append(f"{fd.path} has no --profile flag: no ns per bond update / contact and "
+                         "no profile table.")
+        for n in notes:
+            log("note: " + n)
+        need_lammps = not a.no_main and not a.no_lammps and "fiber_pile" in a.scenes
+        lmp_path = find_lammps(need_lammps, notes)
+        lmp = Lammps(lmp_path) if lmp_path else None
+        bench = Bench(a, fd, lmp)
+        md.append(f"{fd.version} ({fd.path})")
+
+        if not a.no_main:
+            log(f"main: sizes {', '.join(map(size_name, a.sizes))}, {a.steps} steps, scenes "
+                f"{', '.join(a.scenes)}, threads {a.threads}, repeat {a.repeat}"
+                + (", LAMMPS" if lmp else ""))
+            base_fd = fd.baseline_rss(a.work)
+            base_lmp = lmp.baseline_rss(a.work) if lmp else None
+            results["baseline_rss_kib"] = {"fiberdem": base_fd, "lammps": base_lmp,
+                                           "fiberdem_10x10_1_step": small_run_rss(a, fd)}
+            bench.main()
+            summ = bench.medians("main")
+            t1, t2 = main_tables(summ, base_fd, base_lmp)
+            results["main"] = summ
+            for s in summ:
+                if s["scene"] == "chain" and any("sphere-sphere" in (t or "") for t, _ in s["pipeline"]):
+                    notes.append("the chain scene builds sphere-sphere contacts (sphere_sphere = "
+                                 "\"auto\" with several fibers): it is not bonds only.")
+                    break
+            if lmp:
+                results["lammps_version"] = lmp.version
+            md += ["## Main table (medians of %d runs)" % a.repeat, t1]
+            if lmp:
+                md.append("LAMMPS: ns/bond update is its Bond section (harmonic bonds and cosine "
+                          "angles) per bond and step; in its profile, integration is Modify "
+                          "(nve/sphere, gravity and the floor wall) and other is Comm + Other.")
+            md += ["## Profile: share of the loop time per term", t2]
+        if a.scaling:
+            log(f"scaling: sizes {', '.join(map(size_name, a.scaling_sizes))}, {a.scaling_steps} steps")
+            summ, t = run_scaling(bench)
+            results["scaling"] = summ
+            md += ["## Scaling: fiber pile, 1 thread", t]
+        if a.lean:
+            log(f"lean: {size_name(a.lean_size)}, {a.steps} steps")
+            summ, t = run_lean(bench)
+            results["lean"] = summ
+            md += ["## Lean pipeline (1 thread)", t]
+        if a.peak:
+            log("peak: fiberdem_peak on 1 and 2 threads")
+            peak, t = run_peak(bench)
+            results["peak"] = {f"{k}T": v for k, v in peak.items()}
+            md += ["## Machine peak (fiberdem_peak)", t]
+    except BenchError as e:
+        log(f"error: {e}")
+        notes.append(f"error: {e}")
+        status = 1
+    except KeyboardInterrupt:
+        log("interrupted")
+        notes.append("interrupted")
+        status = 130
+    results["runs"] = bench.runs if bench else []
+    results["machine"]["load_average_end"] = list(os.getloadavg())
+    if notes:
+        md += ["## Notes", "\n".join(f"- {n}" for n in notes)]
+    text = "\n\n".join(md) + "\n"
+    (a.work / "results.json").write_text(json.dumps(results, indent=1, default=str) + "\n")
+    (a.work / "results.md").write_text(text)
+    if status == 0:
+        print(text)
+    log(f"results: {a.work / 'results.md'}, {a.work / 'results.json'}")
+    return status
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,13 @@
+#include "lib/parallel.hpp"
+
+#include <omp.h>
+
+namespace fiberdem {
+
+void set_thread_count(int threads) { omp_set_num_threads(threads < 1 ? 1 : threads); }
+
+int thread_count() { return omp_get_max_threads(); }
+
+int available_cores() { return omp_get_num_procs(); }
+
+}  // namespace fiberdem

@@ -1,0 +1,54 @@
+// The bond loop evaluates runs of four bonds in Lanes (lib/simd/lanes.hpp): each lane must give
+// its bond's scalar result to round-off, whatever the deformation and motion.
+
+#include <catch2/catch.hpp>
+
+#include "lib/bond/bond_term.hpp"
+#include "tests/lib/test_support.hpp"
+
+using namespace fiberdem;
+using namespace fiberdem::test;
+
+TEST_CASE("bond lanes: four bonds at once equal four scalar evaluations", "[bond][term][lanes]") {
+    Random rng(2026);
+    const BondSphere a = solid_sphere(r_a, rho_a, material_a);
+    const BondSphere b = solid_sphere(r_b, rho_b, material_b);
+    // 64 independent bonds (spheres 2k, 2k+1), so that each sphere's force is one bond's.
+    constexpr std::size_t count = 64;
+    Particles p;
+    Bonds bonds;
+    std::vector<BondResult> scalar;
+    for (std::size_t k = 0; k < count; ++k) {
+        const RandomBond rb = random_bond(rng, 0.05, 0.3, 0.1);
+        const auto i = static_cast<std::int32_t>(p.add(rb.ends.x_i, r_a, rho_a, 0, 0));
+        const auto j = static_cast<std::int32_t>(p.add(rb.ends.x_j, r_b, rho_b, 0, 0));
+        p.velocity[i] = rb.ends.v_i;
+        p.velocity[j] = rb.ends.v_j;
+        p.angular_velocity[i] = rb.ends.omega_i;
+        p.angular_velocity[j] = rb.ends.omega_j;
+        p.orientation[i] = rb.ends.q_i;
+        p.orientation[j] = rb.ends.q_j;
+        bonds.add(i, j, rb.rest, BondCoefficients::from_materials(a, b, s_0_ab, s_max_ab));
+        scalar.push_back(evaluate<true, true, false>(bonds.coeff(k), rb.rest, rb.ends));
+    }
+    REQUIRE(bonds.kinds.size() == 1);  // one kind: every run of four goes through Lanes
+
+    ForceTorque ft;
+    ft.reset(p.size());
+    const TermEnergy e = accumulate_bond_forces<true, true>(p, bonds, ft);
+    double F = 0.0, T = 0.0, energy = 0.0, dissipation = 0.0;
+    for (const BondResult& r : scalar) {
+        F = std::max(F, r.force_on_j.norm());
+        T = std::max({T, r.torque_on_i.norm(), r.torque_on_j.norm()});
+        energy += r.energy;
+        dissipation += r.dissipation;
+    }
+    for (std::size_t k = 0; k < count; ++k) {
+        CHECK((ft.force[2 * k + 1] - scalar[k].force_on_j).norm() <= 1e-14 * F);
+        CHECK((ft.force[2 * k] + scalar[k].force_on_j).norm() <= 1e-14 * F);
+        CHECK((ft.torque[2 * k] - scalar[k].torque_on_i).norm() <= 1e-14 * T);
+        CHECK((ft.torque[2 * k + 1] - scalar[k].torque_on_j).norm() <= 1e-14 * T);
+    }
+    CHECK(e.potential == Approx(energy).epsilon(1e-14));
+    CHECK(e.dissipation == Approx(dissipation).epsilon(1e-14));
+}
