@@ -22,6 +22,7 @@
 #include <stdexcept>
 #include <string>
 #include <system_error>
+#include <type_traits>
 #include <vector>
 
 #include "app/output/atomic_file.hpp"
@@ -47,24 +48,28 @@ void check_fits_int(const std::filesystem::path& path, const char* what, std::si
     }
 }
 
+/// A view of `values`, not a copy (see vector_array).
 vtkSmartPointer<vtkDoubleArray> scalar_array(const char* name, const std::vector<double>& values) {
     auto a = vtkSmartPointer<vtkDoubleArray>::New();
     a->SetName(name);
     a->SetNumberOfComponents(1);
-    a->SetNumberOfTuples(static_cast<vtkIdType>(values.size()));
-    for (std::size_t k = 0; k < values.size(); ++k)
-        a->SetValue(static_cast<vtkIdType>(k), values[k]);
+    if (!values.empty())
+        a->SetArray(const_cast<double*>(values.data()), static_cast<vtkIdType>(values.size()), 1);
     return a;
 }
 
+/// A view of the engine's own array (a Vec3 is three packed doubles), not a copy: a series step
+/// of 50,000 spheres then needs no second copy of positions, velocities, forces and torques.
+/// The writer is done with it before the engine changes the values again.
 vtkSmartPointer<vtkDoubleArray> vector_array(const char* name, const std::vector<Vec3>& values) {
+    static_assert(sizeof(Vec3) == 3 * sizeof(double));
     auto a = vtkSmartPointer<vtkDoubleArray>::New();
     a->SetName(name);
     a->SetNumberOfComponents(3);
-    a->SetNumberOfTuples(static_cast<vtkIdType>(values.size()));
-    for (std::size_t k = 0; k < values.size(); ++k) {
-        a->SetTypedTuple(static_cast<vtkIdType>(k), values[k].data());
-    }
+    if (values.empty()) return a;
+    // save = 1: VTK never frees or writes the memory it is given here.
+    a->SetArray(const_cast<double*>(values.front().data()),
+                static_cast<vtkIdType>(3 * values.size()), 1);
     return a;
 }
 
@@ -88,6 +93,11 @@ vtkSmartPointer<vtkIntArray> int_array(const char* name, const std::vector<T>& v
     auto a = vtkSmartPointer<vtkIntArray>::New();
     a->SetName(name);
     a->SetNumberOfComponents(1);
+    if constexpr (std::is_same_v<T, int>) {
+        if (!values.empty())  // a view, as scalar_array
+            a->SetArray(const_cast<int*>(values.data()), static_cast<vtkIdType>(values.size()), 1);
+        return a;
+    }
     a->SetNumberOfTuples(static_cast<vtkIdType>(values.size()));
     for (std::size_t k = 0; k < values.size(); ++k) {
         a->SetValue(static_cast<vtkIdType>(k), static_cast<int>(values[k]));
@@ -108,10 +118,7 @@ vtkSmartPointer<vtkIntArray> index_array(const char* name, std::size_t n) {
 vtkSmartPointer<vtkPoints> points_of(const std::vector<Vec3>& x) {
     auto points = vtkSmartPointer<vtkPoints>::New();
     points->SetDataTypeToDouble();  // Float64, so positions round-trip exactly
-    points->SetNumberOfPoints(static_cast<vtkIdType>(x.size()));
-    for (std::size_t k = 0; k < x.size(); ++k) {
-        points->SetPoint(static_cast<vtkIdType>(k), x[k].data());
-    }
+    if (!x.empty()) points->SetData(vector_array("Points", x));
     return points;
 }
 

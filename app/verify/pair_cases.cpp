@@ -32,7 +32,7 @@ BondedSystem shear_pair() {
 
 double shear_omega(const BondedSystem& s) {
     const BondCoefficients& c = s.bonds.coeff(0);
-    const BondRest& rest = s.bonds.rest[0];
+    const BondRest& rest = s.bonds.rest(0);
     const Particles& p = s.p;
     return std::sqrt(c.k_t * (1.0 / p.mass[0] + 1.0 / p.mass[1] + sqr(rest.l_i) / p.inertia[0] +
                               sqr(rest.l_j) / p.inertia[1]));
@@ -40,7 +40,7 @@ double shear_omega(const BondedSystem& s) {
 
 // The shear displacement s_t = P(n)(A_j - A_i) of bond 0, as the model computes it.
 Vec3 shear_displacement(const BondedSystem& s) {
-    const BondRest& rest = s.bonds.rest[0];
+    const BondRest& rest = s.bonds.rest(0);
     const Particles& p = s.p;
     const Vec3 d = p.position[1] - p.position[0];
     const Vec3 n = d.normalized();

@@ -40,7 +40,7 @@ FIBERDEM_HOT_LOOP TermEnergy bond_chunk(const Particles& p, Bonds& bonds, ForceT
         const std::int32_t i = bonds.i[b];
         const std::int32_t j = bonds.j[b];
         const BondResult r =
-            evaluate<Bending, Damping, false>(bonds.coeff(b), bonds.rest[b], gather(p, i, j));
+            evaluate<Bending, Damping, false>(bonds.coeff(b), bonds.rest(b), gather(p, i, j));
         if (r.broken) {
             bonds.intact[b] = 0;
             return;
@@ -61,7 +61,6 @@ FIBERDEM_HOT_LOOP TermEnergy bond_chunk(const Particles& p, Bonds& bonds, ForceT
         }
         const std::int32_t* i = &bonds.i[b];
         const std::int32_t* j = &bonds.j[b];
-        const BondRest* rb = &bonds.rest[b];
         const BondEndsOf<Lanes> e{lanes3([&](int k) { return p.position[i[k]]; }),
                                   lanes3([&](int k) { return p.position[j[k]]; }),
                                   lanes3([&](int k) { return p.velocity[i[k]]; }),
@@ -70,11 +69,13 @@ FIBERDEM_HOT_LOOP TermEnergy bond_chunk(const Particles& p, Bonds& bonds, ForceT
                                   lanes3([&](int k) { return p.angular_velocity[j[k]]; }),
                                   lanes_q([&](int k) { return p.orientation[i[k]]; }),
                                   lanes_q([&](int k) { return p.orientation[j[k]]; })};
-        const BondRestOf<Lanes> rest{
-            lanes3([&](int k) { return rb[k].a_i; }),     lanes3([&](int k) { return rb[k].a_j; }),
-            lanes_q([&](int k) { return rb[k].q_rel0; }), lanes([&](int k) { return rb[k].l_i; }),
-            lanes([&](int k) { return rb[k].l_j; }),      lanes([&](int k) { return rb[k].s_0; }),
-            lanes([&](int k) { return rb[k].f_i; })};
+        const BondRestOf<Lanes> rest{lanes3([&](int k) { return bonds.rest(b + k).a_i; }),
+                                     lanes3([&](int k) { return bonds.rest(b + k).a_j; }),
+                                     lanes_q([&](int k) { return bonds.rest(b + k).q_rel0; }),
+                                     lanes([&](int k) { return bonds.rest(b + k).l_i; }),
+                                     lanes([&](int k) { return bonds.rest(b + k).l_j; }),
+                                     lanes([&](int k) { return bonds.rest(b + k).s_0; }),
+                                     lanes([&](int k) { return bonds.rest(b + k).f_i; })};
         const BondCoefficients& c = bonds.coeff(b);
         const BondResultOf<Lanes> r = evaluate<Bending, Damping, false>(c, rest, e);
         for (int k = 0; k < W; ++k) {
@@ -169,8 +170,8 @@ BondObservables observe_bonds(const Particles& p, const Bonds& bonds, bool bendi
     for (std::size_t b = 0; b < bonds.size(); ++b) {
         if (!bonds.intact[b]) continue;
         const BondEnds e = gather(p, bonds.i[b], bonds.j[b]);
-        const BondResult r = bending ? evaluate<true, true>(bonds.coeff(b), bonds.rest[b], e)
-                                     : evaluate<false, true>(bonds.coeff(b), bonds.rest[b], e);
+        const BondResult r = bending ? evaluate<true, true>(bonds.coeff(b), bonds.rest(b), e)
+                                     : evaluate<false, true>(bonds.coeff(b), bonds.rest(b), e);
         o.bond.push_back(static_cast<std::int32_t>(b));
         o.normal_force.push_back(r.normal_force);
         o.shear_force.push_back(r.shear_force);

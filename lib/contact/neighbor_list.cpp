@@ -38,6 +38,7 @@ void NeighborList::build(const Particles& p, const PairExclusions& exclusions) {
     std::swap(partner_, old_partner_);
     row_start_.assign(n + 1, 0);
     partner_.clear();
+    partner_.reserve(old_partner_.size() + old_partner_.size() / 8);
     if (n == 0) return;
 
     // Grid: cells at least one cut-off wide over the spheres' bounding box; coarser when the

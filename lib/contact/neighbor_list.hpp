@@ -44,6 +44,12 @@ class NeighborList {
         }
     }
 
+    /// Frees the previous list once carry_over is done with it.
+    void release_previous() {
+        old_row_start_ = {};
+        old_partner_ = {};
+    }
+
     double skin() const { return skin_; }
     std::size_t pair_count() const { return partner_.size(); }
     std::size_t builds() const { return builds_; }

@@ -41,6 +41,10 @@ void SphereContactTerm::rebuild(const Particles& p) {
     list_.build(p, bonded_exclusions(bonds_, p.size()));
     std::swap(history_, old_history_);
     list_.carry_over(old_history_, history_, Vec3(Vec3::Zero()));
+    // The previous list is needed only for the carry-over: give its memory back (28 bytes per
+    // pair) rather than hold two lists between rebuilds.
+    old_history_ = {};
+    list_.release_previous();
     intact_at_build_ = bonds_ != nullptr ? bonds_->count_intact() : 0;
 
     // Transposed list: for every sphere j, the pair slots where it is the partner, in ascending

@@ -19,28 +19,39 @@ bool same_kind(const BondCoefficients& a, const BondCoefficients& b) {
            close(a.r_star, b.r_star) && close(a.m_star, b.m_star) && close(a.I_star, b.I_star);
 }
 
+bool same_rest(const BondRest& a, const BondRest& b) {
+    return a.a_i == b.a_i && a.a_j == b.a_j && a.q_rel0.coeffs() == b.q_rel0.coeffs() &&
+           close(a.l_i, b.l_i) && close(a.l_j, b.l_j) && close(a.s_0, b.s_0) && close(a.f_i, b.f_i);
+}
+
+/// Index of an entry of `table` that `same` finds equal to x among the last few (appended
+/// otherwise). Bonds come fiber by fiber, so a match is among the last entries added; looking no
+/// further keeps insertion O(1) when every bond differs (curved fibers with exact chords).
+template <class T, class Same>
+std::uint32_t shared_index(std::vector<T>& table, std::uint32_t last, const T& x, Same&& same) {
+    if (last < table.size() && same(table[last], x)) return last;
+    const std::size_t from = table.size() > 8 ? table.size() - 8 : 0;
+    for (std::size_t m = from; m < table.size(); ++m)
+        if (same(table[m], x)) return static_cast<std::uint32_t>(m);
+    table.push_back(x);
+    return static_cast<std::uint32_t>(table.size() - 1);
+}
+
 }  // namespace
 
-std::size_t Bonds::add(std::int32_t a, std::int32_t b, const BondRest& r,
-                       const BondCoefficients& c) {
-    // Bonds come fiber by fiber, so a match is among the last kinds added; looking no further
-    // keeps insertion O(1) when every bond is different (curved fibers with exact chords).
-    std::uint32_t k = static_cast<std::uint32_t>(kinds.size());
-    if (!kind.empty() && same_kind(kinds[kind.back()], c)) {
-        k = kind.back();
+std::size_t Bonds::add(std::int32_t a, std::int32_t b, const BondRest& r, const BondCoefficients& c,
+                       bool share_rest) {
+    const auto none = static_cast<std::uint32_t>(-1);
+    kind.push_back(shared_index(kinds, kind.empty() ? none : kind.back(), c, same_kind));
+    if (share_rest) {
+        rest_of.push_back(
+            shared_index(rests, rest_of.empty() ? none : rest_of.back(), r, same_rest));
     } else {
-        const std::size_t from = kinds.size() > 8 ? kinds.size() - 8 : 0;
-        for (std::size_t m = from; m < kinds.size(); ++m)
-            if (same_kind(kinds[m], c)) {
-                k = static_cast<std::uint32_t>(m);
-                break;
-            }
+        rests.push_back(r);
+        rest_of.push_back(static_cast<std::uint32_t>(rests.size() - 1));
     }
-    if (k == kinds.size()) kinds.push_back(c);
     i.push_back(a);
     j.push_back(b);
-    rest.push_back(r);
-    kind.push_back(k);
     intact.push_back(1);
     return i.size() - 1;
 }

@@ -15,7 +15,8 @@ namespace fiberdem {
 struct Bonds {
     std::vector<std::int32_t> i;
     std::vector<std::int32_t> j;
-    std::vector<BondRest> rest;
+    std::vector<std::uint32_t> rest_of;   ///< index into rests
+    std::vector<BondRest> rests;          ///< rest states (straight fibers share one)
     std::vector<std::uint32_t> kind;      ///< index into kinds
     std::vector<BondCoefficients> kinds;  ///< distinct coefficient sets
     std::vector<std::uint8_t> intact;     ///< 0 once broken; never restored
@@ -28,10 +29,15 @@ struct Bonds {
     }
     const BondCoefficients& coeff(std::size_t b) const { return kinds[kind[b]]; }
 
+    const BondRest& rest(std::size_t b) const { return rests[rest_of[b]]; }
+
     /// Appends an intact bond. Coefficients that agree with an existing entry to 1e-12 (the
-    /// round-off of rest lengths computed from coordinates) share it; the rest length itself is
-    /// the bond's own (BondRest::s_0).
-    std::size_t add(std::int32_t a, std::int32_t b, const BondRest& r, const BondCoefficients& c);
+    /// round-off of rest lengths computed from coordinates) share it. share_rest: the rest state
+    /// is a model choice, not a measured shape (keep_original_shape off), and may be shared in
+    /// the same way; a measured rest state (on) is always the bond's own, so that the bond starts
+    /// with exactly zero force.
+    std::size_t add(std::int32_t a, std::int32_t b, const BondRest& r, const BondCoefficients& c,
+                    bool share_rest = false);
 };
 
 /// Per-bond quantities for output, computed at output times only.

@@ -109,7 +109,8 @@ struct FourBonds {
         bonds.i = {0, 1, 3, 2};
         bonds.j = {1, 2, 4, 3};
         bonds.intact = {1, 0, 1, 1};
-        bonds.rest.resize(4);
+        bonds.rest_of.assign(4, 0);
+        bonds.rests.resize(1);
         bonds.kind.assign(4, 0);
         bonds.kinds.resize(1);
         observables.bond = {3, 0, 2};

@@ -11,6 +11,7 @@ set(FIBERDEM_PY_TESTS
   verify_cli_test
   fiber_insertion_test
   three_point_bending_test
+  threads_test
 )
 foreach(t ${FIBERDEM_PY_TESTS})
   add_test(NAME python_${t}

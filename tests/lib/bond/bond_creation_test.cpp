@@ -82,7 +82,7 @@ TEST_CASE("bond creation: without keeping the shape a straight fiber is at rest"
     Bonds bonds;
     REQUIRE_FALSE(create_fiber_bonds(p, materials, {0, p.size(), false, 1.5e-3, false}, bonds));
     REQUIRE(bonds.size() == 5);
-    for (const BondRest& rest : bonds.rest) {
+    for (const BondRest& rest : bonds.rests) {
         CHECK(rest.a_i == Vec3::UnitX());
         CHECK(rest.a_j == -Vec3::UnitX());
         CHECK(rest.q_rel0.isApprox(Quat::Identity()));
@@ -109,7 +109,7 @@ TEST_CASE("bond creation: a closed fiber also bonds the last sphere to the first
     REQUIRE(bonds.size() == static_cast<std::size_t>(n));
     CHECK(bonds.i.back() == n - 1);
     CHECK(bonds.j.back() == 0);
-    CHECK(bonds.rest.back().s_0 == Approx(1.0e-3).epsilon(1e-12));
+    CHECK(bonds.rest(bonds.size() - 1).s_0 == Approx(1.0e-3).epsilon(1e-12));
 }
 
 TEST_CASE("bond creation: maxDistanceBond at or below the spacing is an error: no bond would form",

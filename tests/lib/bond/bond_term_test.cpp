@@ -68,7 +68,7 @@ TEST_CASE("bond term: accumulate_bond_forces equals a plain loop over evaluate",
         const BondEnds ends{f.p.position[i],    f.p.position[j],         f.p.velocity[i],
                             f.p.velocity[j],    f.p.angular_velocity[i], f.p.angular_velocity[j],
                             f.p.orientation[i], f.p.orientation[j]};
-        const BondResult r = evaluate<true, true>(f.bonds.coeff(b), f.bonds.rest[b], ends);
+        const BondResult r = evaluate<true, true>(f.bonds.coeff(b), f.bonds.rest(b), ends);
         force[i] -= r.force_on_j;
         force[j] += r.force_on_j;
         torque[i] += r.torque_on_i;
@@ -105,7 +105,7 @@ TEST_CASE("bond term: the storage order of the bonds changes nothing", "[bond][t
     Bonds reversed = f.bonds;
     std::reverse(reversed.i.begin(), reversed.i.end());
     std::reverse(reversed.j.begin(), reversed.j.end());
-    std::reverse(reversed.rest.begin(), reversed.rest.end());
+    std::reverse(reversed.rest_of.begin(), reversed.rest_of.end());
     std::reverse(reversed.kind.begin(), reversed.kind.end());
     ForceTorque ft_r;
     ft_r.reset(f.p.size());

@@ -77,7 +77,7 @@ Pair undamped_pair(Random& rng) {
 /// M^-1/2 K M^-1/2, K = -d(forces, torques)/d(x, theta) by central differences.
 double exact_omega_max(const Pair& a) {
     const BondCoefficients& c = a.bonds.coeff(0);
-    const BondRest& rest = a.bonds.rest[0];
+    const BondRest& rest = a.bonds.rest(0);
     const Particles& p = a.p;
     const BondEnds e{p.position[0], p.position[1], Vec3::Zero(),     Vec3::Zero(),
                      Vec3::Zero(),  Vec3::Zero(),  p.orientation[0], p.orientation[1]};

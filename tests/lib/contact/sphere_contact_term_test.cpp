@@ -158,7 +158,8 @@ TEST_CASE("neighbour list: the cell-list build finds exactly the brute-force pai
         bonds.j.push_back(k + 1);
         bonds.intact.push_back(1);
     }
-    bonds.rest.resize(bonds.i.size());
+    bonds.rest_of.assign(bonds.i.size(), 0);
+    bonds.rests.resize(1);
     bonds.kind.assign(bonds.i.size(), 0);
     bonds.kinds.resize(1);
     const double skin = 0.4e-3;
