@@ -502,8 +502,7 @@ RunStatus run_scene(const RunOptions& opt) {
     for (long s = 1; s <= steps; ++s) {
         bond_updates += static_cast<double>(intact);  // the bonds intact when the step begins
         sim.step();
-        // Bonds break seldom: a count every 64 steps keeps bond_updates exact to that lag.
-        if (s % 64 == 0) intact = model.bonds.count_intact();
+        intact = model.bonds.size() - model.bonds.broken;
         if (opt.profile) {
             contact_updates += static_cast<double>(contact_terms.sphere_contacts());
             wall_contact_updates += static_cast<double>(contact_terms.wall_contacts());

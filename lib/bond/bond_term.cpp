@@ -42,7 +42,7 @@ FIBERDEM_HOT_LOOP TermEnergy bond_chunk(const Particles& p, Bonds& bonds, ForceT
         const BondResult r =
             evaluate<Bending, Damping, false>(bonds.coeff(b), bonds.rest(b), gather(p, i, j));
         if (r.broken) {
-            bonds.intact[b] = 0;
+            bonds.mark_broken(b);
             return;
         }
         scatter(ft, i, j, r.force_on_j, r.torque_on_i, r.torque_on_j);
@@ -80,7 +80,7 @@ FIBERDEM_HOT_LOOP TermEnergy bond_chunk(const Particles& p, Bonds& bonds, ForceT
         const BondResultOf<Lanes> r = evaluate<Bending, Damping, false>(c, rest, e);
         for (int k = 0; k < W; ++k) {
             if (r.length[k] > c.s_max) {
-                bonds.intact[b + k] = 0;
+                bonds.mark_broken(b + k);
                 continue;
             }
             scatter(ft, bonds.i[b + k], bonds.j[b + k], lane(r.force_on_j, k),

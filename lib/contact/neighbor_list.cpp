@@ -38,7 +38,6 @@ void NeighborList::build(const Particles& p, const PairExclusions& exclusions) {
     std::swap(partner_, old_partner_);
     row_start_.assign(n + 1, 0);
     partner_.clear();
-    partner_.reserve(old_partner_.size() + old_partner_.size() / 8);
     if (n == 0) return;
 
     // Grid: cells at least one cut-off wide over the spheres' bounding box; coarser when the
@@ -84,31 +83,46 @@ void NeighborList::build(const Particles& p, const PairExclusions& exclusions) {
             by_cell_[fill[cell_of_[i]]++] = static_cast<std::int32_t>(i);
     }
 
-    // Pairs: each sphere scans the 27 cells around its own for partners j > i.
-    for (std::size_t i = 0; i < n; ++i) {
-        const std::size_t c = cell_of_[i];
-        const std::size_t ix = c % dims[0], iy = (c / dims[0]) % dims[1],
-                          iz = c / (dims[0] * dims[1]);
-        const Vec3& x_i = p.position[i];
-        const double r_i = p.radius[i] + skin_;
-        const bool fixed_i = p.fixed[i] != 0;
-        const std::size_t row = partner_.size();
-        for (std::size_t z = iz > 0 ? iz - 1 : 0; z <= std::min(iz + 1, dims[2] - 1); ++z)
-            for (std::size_t y = iy > 0 ? iy - 1 : 0; y <= std::min(iy + 1, dims[1] - 1); ++y)
-                for (std::size_t x = ix > 0 ? ix - 1 : 0; x <= std::min(ix + 1, dims[0] - 1); ++x) {
-                    const std::size_t cell = (z * dims[1] + y) * dims[0] + x;
-                    for (std::uint32_t k = cell_start_[cell]; k < cell_start_[cell + 1]; ++k) {
-                        const std::int32_t j = by_cell_[k];
-                        if (j <= static_cast<std::int32_t>(i)) continue;
-                        if (fixed_i && p.fixed[j]) continue;
-                        const double cut = r_i + p.radius[j];
-                        if ((p.position[j] - x_i).squaredNorm() >= cut * cut) continue;
-                        if (exclusions.contains(static_cast<std::int32_t>(i), j)) continue;
-                        partner_.push_back(j);
+    // Pairs: each sphere scans the 27 cells around its own for partners j > i. Blocks of spheres
+    // run on the threads, each into a list of its own; the lists are joined in block order, so
+    // the result is the one-thread list.
+    const std::size_t blocks = (n + parallel_block - 1) / parallel_block;
+    std::vector<std::vector<std::int32_t>> block_partners(blocks);
+    parallel_blocks(n, [&](std::size_t begin, std::size_t end) {
+        std::vector<std::int32_t>& out = block_partners[begin / parallel_block];
+        for (std::size_t i = begin; i < end; ++i) {
+            const std::size_t c = cell_of_[i];
+            const std::size_t ix = c % dims[0], iy = (c / dims[0]) % dims[1],
+                              iz = c / (dims[0] * dims[1]);
+            const Vec3& x_i = p.position[i];
+            const double r_i = p.radius[i] + skin_;
+            const bool fixed_i = p.fixed[i] != 0;
+            const std::size_t row = out.size();
+            for (std::size_t z = iz > 0 ? iz - 1 : 0; z <= std::min(iz + 1, dims[2] - 1); ++z)
+                for (std::size_t y = iy > 0 ? iy - 1 : 0; y <= std::min(iy + 1, dims[1] - 1); ++y)
+                    for (std::size_t x = ix > 0 ? ix - 1 : 0; x <= std::min(ix + 1, dims[0] - 1);
+                         ++x) {
+                        const std::size_t cell = (z * dims[1] + y) * dims[0] + x;
+                        for (std::uint32_t k = cell_start_[cell]; k < cell_start_[cell + 1]; ++k) {
+                            const std::int32_t j = by_cell_[k];
+                            if (j <= static_cast<std::int32_t>(i)) continue;
+                            if (fixed_i && p.fixed[j]) continue;
+                            const double cut = r_i + p.radius[j];
+                            if ((p.position[j] - x_i).squaredNorm() >= cut * cut) continue;
+                            if (exclusions.contains(static_cast<std::int32_t>(i), j)) continue;
+                            out.push_back(j);
+                        }
                     }
-                }
-        std::sort(partner_.begin() + static_cast<std::ptrdiff_t>(row), partner_.end());
-        row_start_[i + 1] = static_cast<std::int32_t>(partner_.size());
+            std::sort(out.begin() + static_cast<std::ptrdiff_t>(row), out.end());
+            row_start_[i + 1] = static_cast<std::int32_t>(out.size() - row);  // count, for now
+        }
+    });
+    for (std::size_t i = 0; i < n; ++i) row_start_[i + 1] += row_start_[i];
+    partner_.resize(static_cast<std::size_t>(row_start_[n]));
+    std::size_t at = 0;
+    for (const auto& part : block_partners) {
+        std::copy(part.begin(), part.end(), partner_.begin() + static_cast<std::ptrdiff_t>(at));
+        at += part.size();
     }
 }
 

@@ -1,5 +1,7 @@
 #include "lib/contact/sphere_contact_term.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cassert>
 #include <chrono>
@@ -45,7 +47,7 @@ void SphereContactTerm::rebuild(const Particles& p) {
     // pair) rather than hold two lists between rebuilds.
     old_history_ = {};
     list_.release_previous();
-    intact_at_build_ = bonds_ != nullptr ? bonds_->count_intact() : 0;
+    broken_at_build_ = bonds_ != nullptr ? bonds_->broken : 0;
 
     // Transposed list: for every sphere j, the pair slots where it is the partner, in ascending
     // row order (a counting sort), for the second pass of compute().
@@ -103,7 +105,7 @@ FIBERDEM_HOT_LOOP SphereContactTerm::Partial contact_rows(const Particles& p, Fo
             }
             const double dist = std::sqrt(dist2);
             const double delta = r_sum - dist;
-            const Vec3 n_ji = d / dist;
+            const Vec3 n_ji = (1.0 / dist) * d;  // one division, not three
             // Both contact points at the middle of the overlap: arm_i = -(r_i - delta/2) n,
             // arm_j = +(r_j - delta/2) n, the same point seen from both centres, so that the
             // torques conserve angular momentum exactly.
@@ -112,12 +114,12 @@ FIBERDEM_HOT_LOOP SphereContactTerm::Partial contact_rows(const Particles& p, Fo
             const Vec3 v_rel = p.velocity[i] + p.angular_velocity[i].cross(arm_i) - p.velocity[j] -
                                p.angular_velocity[j].cross(arm_j);
             const HertzMindlinPair& pair = (*c.pairs)(p.material[i], p.material[j]);
-            const HertzMindlinCoefficients coeff{pair.Y_star,
-                                                 pair.G_star,
-                                                 r_i * p.radius[j] / r_sum,
-                                                 1.0 / (c.inv_mass[i] + c.inv_mass[j]),
-                                                 pair.beta,
-                                                 pair.mu};
+            // R* = r_i r_j / (r_i + r_j) and m* = 1 / (1/m_i + 1/m_j) from one division.
+            const double inv_m_sum = c.inv_mass[i] + c.inv_mass[j];
+            const double q = 1.0 / (r_sum * inv_m_sum);
+            const HertzMindlinCoefficients coeff{
+                pair.Y_star, pair.G_star, r_i * p.radius[j] * inv_m_sum * q,
+                r_sum * q,   pair.beta,   pair.mu};
             const ContactResult r =
                 hertz_mindlin(coeff, ContactKinematics{delta, n_ji, v_rel}, c.history[k], dt);
             force_i += r.force_on_a;
@@ -145,7 +147,8 @@ TermEnergy SphereContactTerm::compute(const Particles& p, ForceTorque& ft, const
         for (std::size_t i = 0; i < n; ++i) inv_mass_[i] = p.fixed[i] ? 0.0 : 1.0 / p.mass[i];
     }
     // A broken bond turns its pair into a contact pair: rebuild so that the list has it.
-    const bool bonds_changed = bonds_ != nullptr && bonds_->count_intact() != intact_at_build_;
+    // (A counter, not a scan of the bonds: this runs every step.)
+    const bool bonds_changed = bonds_ != nullptr && bonds_->broken != broken_at_build_;
     if (bonds_changed || list_.stale(p)) {
         const auto t0 = std::chrono::steady_clock::now();
         rebuild(p);
@@ -156,19 +159,36 @@ TermEnergy SphereContactTerm::compute(const Particles& p, ForceTorque& ft, const
     const ContactRows rows{
         list_.row_start().data(), list_.partner().data(), inv_mass_.data(),       &pairs_,
         history_.data(),          partner_force_.data(),  partner_torque_.data(), touching_.data()};
-    // Pass 1 over the rows, pass 2 over the spheres, in one team of threads. Rows are taken in
-    // small blocks, dynamically: contacts gather where the pile touches, not evenly by index.
+    // Pass 1 over the rows, pass 2 over the spheres, in one team of threads. Each thread takes a
+    // run of blocks of about equal work (listed pairs, plus one per row): contacts gather where
+    // fibers touch, not evenly by index. Which thread runs a block changes no result.
     constexpr std::size_t rows_per_block = 128;
     const std::size_t blocks = (n + rows_per_block - 1) / rows_per_block;
     partial_.assign(blocks, SphereContactTerm::Partial{});
+    const auto& row_start = list_.row_start();
+    auto work_before = [&](std::size_t b) {  // work of blocks [0, b)
+        const std::size_t row = std::min(n, b * rows_per_block);
+        return static_cast<double>(row_start[row]) + static_cast<double>(row);
+    };
+    const double total_work = work_before(blocks);
 #pragma omp parallel if (n >= default_grain)
     {
-#pragma omp for schedule(static)
-        for (std::ptrdiff_t b = 0; b < static_cast<std::ptrdiff_t>(blocks); ++b) {
-            const std::size_t begin = static_cast<std::size_t>(b) * rows_per_block;
-            partial_[static_cast<std::size_t>(b)] =
+        const auto threads = static_cast<std::size_t>(omp_get_num_threads());
+        const auto t = static_cast<std::size_t>(omp_get_thread_num());
+        // This thread's blocks: those whose start lies in its share of the work.
+        std::size_t b0 = 0, b1 = 0;
+        for (std::size_t b = 0; b < blocks; ++b) {
+            const auto owner = static_cast<std::size_t>(static_cast<double>(threads) *
+                                                        work_before(b) / (total_work + 1.0));
+            if (owner < t) b0 = b + 1;
+            if (owner <= t) b1 = b + 1;
+        }
+        for (std::size_t b = b0; b < b1; ++b) {
+            const std::size_t begin = b * rows_per_block;
+            partial_[b] =
                 contact_rows(p, ft, rows, ctx.dt, begin, std::min(n, begin + rows_per_block));
         }
+#pragma omp barrier
         // Every sphere adds what its pairs as partner left, in ascending row order. The order of
         // the additions into a sphere is fixed (own row, then as partner), whatever the threads.
 #pragma omp for schedule(static)

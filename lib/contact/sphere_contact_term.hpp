@@ -62,7 +62,7 @@ class SphereContactTerm final : public ForceTerm {
     const Bonds* bonds_;
     double v_impact_;
     NeighborList list_;
-    std::size_t intact_at_build_ = 0;
+    std::size_t broken_at_build_ = 0;
     std::vector<Vec3> history_, old_history_;
     std::vector<double> inv_mass_;  ///< 0 for fixed spheres
     // Second pass: for sphere j, the slots k where it is the partner are

@@ -2,6 +2,7 @@
 
 #include <sstream>
 
+#include "lib/cpu_dispatch.hpp"
 #include "lib/parallel.hpp"
 
 namespace fiberdem {
@@ -12,14 +13,23 @@ std::string GravityTerm::describe() const {
     return s.str();
 }
 
+namespace {
+
+FIBERDEM_HOT_LOOP TermEnergy gravity_block(const Particles& p, ForceTorque& ft, const Vec3& g,
+                                           std::size_t begin, std::size_t end) {
+    TermEnergy e;
+    for (std::size_t i = begin; i < end; ++i) {
+        ft.force[i] += p.mass[i] * g;
+        e.external -= p.mass[i] * g.dot(p.position[i]);
+    }
+    return e;
+}
+
+}  // namespace
+
 TermEnergy GravityTerm::compute(const Particles& p, ForceTorque& ft, const StepContext&) {
     return parallel_reduce<TermEnergy>(p.size(), [&](std::size_t begin, std::size_t end) {
-        TermEnergy e;
-        for (std::size_t i = begin; i < end; ++i) {
-            ft.force[i] += p.mass[i] * g_;
-            e.external -= p.mass[i] * g_.dot(p.position[i]);
-        }
-        return e;
+        return gravity_block(p, ft, g_, begin, end);
     });
 }
 

@@ -20,6 +20,14 @@ struct Bonds {
     std::vector<std::uint32_t> kind;      ///< index into kinds
     std::vector<BondCoefficients> kinds;  ///< distinct coefficient sets
     std::vector<std::uint8_t> intact;     ///< 0 once broken; never restored
+    std::size_t broken = 0;               ///< bonds broken so far (mark_broken counts them)
+
+    /// Breaks bond b for good. Safe from several threads at once (bonds break seldom).
+    void mark_broken(std::size_t b) {
+        intact[b] = 0;
+#pragma omp atomic
+        ++broken;
+    }
 
     std::size_t size() const { return i.size(); }
     std::size_t count_intact() const {

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "lib/contact/hertz_time_step.hpp"
+#include "lib/cpu_dispatch.hpp"
 #include "lib/parallel.hpp"
 #include "lib/wall/wall_contact.hpp"
 
@@ -43,6 +44,83 @@ std::string PlaneWallTerm::describe() const {
     return s.str();
 }
 
+namespace {
+
+/// What one block of spheres adds up against one wall.
+struct PlanePartial {
+    TermEnergy energy;
+    Vec3 force_on_wall = Vec3::Zero();
+    std::size_t contacts = 0;
+    PlanePartial& operator+=(const PlanePartial& o) {
+        energy += o.energy;
+        force_on_wall += o.force_on_wall;
+        contacts += o.contacts;
+        return *this;
+    }
+};
+
+/// Where the wall is at this step.
+struct PlaneNow {
+    Vec3 point, normal, axis_u, axis_v;
+};
+
+/// Spheres [begin, end) against one wall; each sphere writes only its own force and history.
+template <bool Bounded>
+FIBERDEM_HOT_LOOP PlanePartial plane_block(const PlaneWall& wall, const PlaneNow& at,
+                                           const std::vector<HertzMindlinPair>& pairs,
+                                           const Particles& p, ForceTorque& ft,
+                                           const StepContext& ctx, Vec3* history, std::size_t begin,
+                                           std::size_t end) {
+    PlanePartial part;
+    for (std::size_t i = begin; i < end; ++i) {
+        if (p.fixed[i]) continue;
+        const Vec3 d = p.position[i] - at.point;
+        const double h = d.dot(at.normal);  // signed distance from the plane
+        const double r = p.radius[i];
+        double delta = 0.0;
+        Vec3 n = at.normal;
+        if constexpr (!Bounded) {
+            delta = r - h;
+        } else {
+            if (std::abs(h) >= r) {
+                delta = 0.0;
+            } else {
+                // Closest point of the plate: clamp the in-plane coordinates.
+                const double a = d.dot(at.axis_u), b = d.dot(at.axis_v);
+                const double a_c = std::clamp(a, -wall.half_u, wall.half_u);
+                const double b_c = std::clamp(b, -wall.half_v, wall.half_v);
+                if (a_c == a && b_c == b) {
+                    // Face: the side the centre is on.
+                    delta = r - std::abs(h);
+                    if (h < 0.0) n = -at.normal;
+                } else {
+                    // Edge or corner.
+                    const Vec3 gap = d - a_c * at.axis_u - b_c * at.axis_v;
+                    const double dist = gap.norm();
+                    delta = r - dist;
+                    if (delta > 0.0) n = gap / dist;
+                }
+            }
+        }
+        if (delta <= 0.0) {
+            // The contact opened: its history is gone. (A read, not a store, for the many
+            // spheres far from the wall.)
+            if (history[i] != Vec3::Zero()) history[i] = Vec3::Zero();
+            continue;
+        }
+        const WallContactOutcome o = wall_contact(pairs[p.material[i]], p, i, delta, n, wall.motion,
+                                                  ctx.time, history[i], ctx.dt, ft);
+        part.force_on_wall -= o.force_on_sphere;
+        part.energy.potential += o.energy;
+        part.energy.dissipation += o.dissipation;
+        part.energy.work += o.work_power;
+        ++part.contacts;
+    }
+    return part;
+}
+
+}  // namespace
+
 template <bool Bounded>
 TermEnergy PlaneWallTerm::compute_wall(std::size_t w, const Particles& p, ForceTorque& ft,
                                        const StepContext& ctx) {
@@ -51,69 +129,14 @@ TermEnergy PlaneWallTerm::compute_wall(std::size_t w, const Particles& p, ForceT
     history.resize(p.size(), Vec3::Zero());
     // Where the wall is now.
     const WallPose pose = wall_pose(wall.motion, ctx.time);
-    const Vec3 point = pose.to_world(wall.point);
-    const Vec3 normal = pose.direction_to_world(wall.normal);
-    const Vec3 axis_u = pose.direction_to_world(wall.axis);
-    const Vec3 axis_v = normal.cross(axis_u);
-
-    // Spheres in blocks on the threads; each sphere writes only its own force and history.
-    struct Partial {
-        TermEnergy energy;
-        Vec3 force_on_wall = Vec3::Zero();
-        std::size_t contacts = 0;
-        Partial& operator+=(const Partial& o) {
-            energy += o.energy;
-            force_on_wall += o.force_on_wall;
-            contacts += o.contacts;
-            return *this;
-        }
-    };
-    const Partial sum = parallel_reduce<Partial>(p.size(), [&](std::size_t begin, std::size_t end) {
-        Partial part;
-        for (std::size_t i = begin; i < end; ++i) {
-            if (p.fixed[i]) continue;
-            const Vec3 d = p.position[i] - point;
-            const double h = d.dot(normal);  // signed distance from the plane
-            const double r = p.radius[i];
-            double delta = 0.0;
-            Vec3 n = normal;
-            if constexpr (!Bounded) {
-                delta = r - h;
-            } else {
-                if (std::abs(h) >= r) {
-                    delta = 0.0;
-                } else {
-                    // Closest point of the plate: clamp the in-plane coordinates.
-                    const double a = d.dot(axis_u), b = d.dot(axis_v);
-                    const double a_c = std::clamp(a, -wall.half_u, wall.half_u);
-                    const double b_c = std::clamp(b, -wall.half_v, wall.half_v);
-                    if (a_c == a && b_c == b) {
-                        // Face: the side the centre is on.
-                        delta = r - std::abs(h);
-                        if (h < 0.0) n = -normal;
-                    } else {
-                        // Edge or corner.
-                        const Vec3 gap = d - a_c * axis_u - b_c * axis_v;
-                        const double dist = gap.norm();
-                        delta = r - dist;
-                        if (delta > 0.0) n = gap / dist;
-                    }
-                }
-            }
-            if (delta <= 0.0) {
-                history[i] = Vec3::Zero();  // the contact opened: its history is gone
-                continue;
-            }
-            const WallContactOutcome o =
-                wall_contact(pairs_[w][p.material[i]], p, i, delta, n, wall.motion, ctx.time,
-                             history[i], ctx.dt, ft);
-            part.force_on_wall -= o.force_on_sphere;
-            part.energy.potential += o.energy;
-            part.energy.dissipation += o.dissipation;
-            part.energy.work += o.work_power;
-            ++part.contacts;
-        }
-        return part;
+    PlaneNow at;
+    at.point = pose.to_world(wall.point);
+    at.normal = pose.direction_to_world(wall.normal);
+    at.axis_u = pose.direction_to_world(wall.axis);
+    at.axis_v = at.normal.cross(at.axis_u);
+    const PlanePartial sum = parallel_reduce<PlanePartial>(p.size(), [&](std::size_t begin,
+                                                                         std::size_t end) {
+        return plane_block<Bounded>(wall, at, pairs_[w], p, ft, ctx, history.data(), begin, end);
     });
     wall_force_[w] = sum.force_on_wall;
     wall_contacts_[w] = sum.contacts;

@@ -264,7 +264,7 @@ TEST_CASE("sphere contacts: bonded neighbours exert no contact force; a broken b
 
     // The bond breaks: the same overlap now pushes them apart with the Hertz force
     // 4/3 Y* sqrt(R*) delta^(3/2), R* = r/2.
-    bonds.intact[0] = 0;
+    bonds.mark_broken(0);
     ft.reset(2);
     term->compute(p, ft, StepContext{0.0, 0.0});
     const double F = 4.0 / 3.0 * Y_star * std::sqrt(0.5 * r) * std::pow(2.0 * r - s_0, 1.5);
