@@ -281,7 +281,7 @@ void print_pipeline(std::ostream& os, const Scene& scene, const Model& model, co
 nlohmann::json performance_json(const Simulation& sim, const Model& model, const RunOptions& opt,
                                 double loop_seconds, double output_seconds, double bond_updates,
                                 double contact_updates, double wall_contact_updates,
-                                const ContactObservers& contacts) {
+                                const ContactObservers& contacts, double rebuild_before_loop) {
     const double sphere_steps =
         static_cast<double>(model.particles.size()) * static_cast<double>(sim.steps());
     nlohmann::json j = {
@@ -307,8 +307,10 @@ nlohmann::json performance_json(const Simulation& sim, const Model& model, const
         const ForceTerm* t = sim.terms()[k].get();
         const double x = prof.term_seconds[k];
         if (dynamic_cast<const SphereContactTerm*>(t) != nullptr) {
-            neighbours += contacts.sphere_term()->rebuild_seconds();
-            spheres += x - contacts.sphere_term()->rebuild_seconds();
+            // The list built with the initial forces is setup, not loop time.
+            const double rebuild = contacts.sphere_term()->rebuild_seconds() - rebuild_before_loop;
+            neighbours += rebuild;
+            spheres += x - rebuild;
         } else if (t->name() == "cohesion fiber bonds") {
             bonds += x;
         } else if (dynamic_cast<const PlaneWallTerm*>(t) != nullptr ||
@@ -319,7 +321,7 @@ nlohmann::json performance_json(const Simulation& sim, const Model& model, const
         }
     }
     const double accounted =
-        bonds + spheres + walls + neighbours + prof.integration_seconds + output_seconds;
+        bonds + spheres + walls + neighbours + other + prof.integration_seconds + output_seconds;
     other += std::max(0.0, loop_seconds - accounted);  // energy check, loop, progress
     j["profile_s"] = {{"bonds", bonds},
                       {"contacts", spheres},
@@ -495,6 +497,8 @@ RunStatus run_scene(const RunOptions& opt) {
     double bond_updates = 0.0, contact_updates = 0.0, wall_contact_updates = 0.0;
     std::size_t intact = model.bonds.count_intact();
     const double output_seconds_before_loop = output_seconds;
+    const double rebuild_before_loop =
+        contact_terms.sphere_term() ? contact_terms.sphere_term()->rebuild_seconds() : 0.0;
     const auto t_loop = Clock::now();
     RunStatus status = RunStatus::completed;
     std::string failure;
@@ -543,9 +547,9 @@ RunStatus run_scene(const RunOptions& opt) {
                           loop_seconds > 0 ? static_cast<double>(model.particles.size()) *
                                                  static_cast<double>(sim.steps()) / loop_seconds
                                            : 0.0}};
-    info["performance"] =
-        performance_json(sim, model, opt, loop_seconds, output_seconds - output_seconds_before_loop,
-                         bond_updates, contact_updates, wall_contact_updates, contact_terms);
+    info["performance"] = performance_json(
+        sim, model, opt, loop_seconds, output_seconds - output_seconds_before_loop, bond_updates,
+        contact_updates, wall_contact_updates, contact_terms, rebuild_before_loop);
     write_json(dir / "run.json", info);
     if (opt.profile) print_profile(std::cerr, info["performance"]);
 

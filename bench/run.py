@@ -488,6 +488,7 @@ class Bench:
                       "contacts_end", "neighbor_builds", "peak_rss_kib"):
                 s[k] = median([r[k] for r in rs])
             s["sphere_steps_per_s"] = s["spheres"] * s["steps"] / s["loop_s"]
+            s["loop_s_by_rep"] = {r.get("rep"): r["loop_s"] for r in rs}
             s["ns_per_bond_update"] = median([ns_per(r, "bonds", "bond_updates") for r in rs])
             s["ns_per_contact"] = median([ns_per(r, "contacts", "contact_updates") for r in rs])
             s["profile_share"] = {t: median([share(r, t) for r in rs]) for t in PROFILE_TERMS}
@@ -509,6 +510,16 @@ def share(r, term):
     if p.get(term) is None or not finite_positive(r.get("loop_s")):
         return None
     return p[term] / r["loop_s"]
+
+
+def paired_ratio(reference, s):
+    """Median over the repetitions of reference loop time / this loop time (same spheres and
+    steps, so the ratio of throughputs), pairing the runs of one repetition."""
+    a, b = reference.get("loop_s_by_rep") or {}, s.get("loop_s_by_rep") or {}
+    pairs = [a[k] / b[k] for k in a if k in b and finite_positive(a[k]) and finite_positive(b[k])]
+    if not pairs or None in a or None in b:
+        return s["sphere_steps_per_s"] / reference["sphere_steps_per_s"]
+    return median(pairs)
 
 
 def rss_per_sphere(s, baseline_kib):
@@ -540,9 +551,12 @@ def main_tables(summ, base_fd, base_lmp):
         else:
             name, base = s["scene"], base_fd
             t = s["threads_requested"]
-            speedup = (fmt(s["sphere_steps_per_s"] / one["sphere_steps_per_s"], "f2")
+            # Ratios are medians of the ratios within each repetition (runs next to each other
+            # in time), not ratios of medians: the load of a shared machine drifts between
+            # repetitions, and this pairs runs that saw the same load.
+            speedup = (fmt(paired_ratio(one, s), "f2")
                        if one is not None and t not in (None, 1) else "-")
-            ratio = (fmt(s["sphere_steps_per_s"] / lmp["sphere_steps_per_s"], "f2")
+            ratio = (fmt(paired_ratio(lmp, s), "f2")
                      if lmp is not None and s["scene"] == "fiber_pile" else "-")
         s["rss_bytes_per_sphere"] = rss_per_sphere(s, base)
         s["speedup_vs_1T"] = None if speedup == "-" else float(speedup)
