@@ -16,6 +16,7 @@
 #include <vtkUnsignedCharArray.h>
 #include <vtkUnstructuredGrid.h>
 #include <vtkXMLUnstructuredGridWriter.h>
+#include <vtkZLibDataCompressor.h>
 
 #include <climits>
 #include <cstddef>
@@ -189,6 +190,10 @@ void write_grid(const std::filesystem::path& path, vtkUnstructuredGrid* grid) {
     // misreads raw appended files. Inline binary reads everywhere.
     writer->SetDataModeToBinary();
     writer->SetCompressorTypeToZLib();
+    // Level 1: most of the size gain of zlib (doubles compress little) at a fraction of level 5's
+    // time, which at one output per few steps is a visible share of a run.
+    if (auto* zlib = vtkZLibDataCompressor::SafeDownCast(writer->GetCompressor()))
+        zlib->SetCompressionLevel(1);
     writer->SetHeaderTypeToUInt64();
     const int ok = writer->Write();
     if (ok != 1 || writer->GetErrorCode() != vtkErrorCode::NoError) {
