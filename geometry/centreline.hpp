@@ -14,6 +14,11 @@ struct GeometryError : std::runtime_error {
     using std::runtime_error::runtime_error;
 };
 
+/// The error for a curve that holds too few spheres at spacing s_0: shorter than one spacing,
+/// folding back within one, or a ring of fewer than three (n_centres: the spheres it held).
+GeometryError too_short_error(const std::string& label, double L, double s_0, bool closed,
+                              std::size_t n_centres);
+
 struct Centreline {
     std::vector<Vec3> points;      ///< polyline vertices [m], consecutive duplicates removed
     std::vector<Vec3> velocities;  ///< empty, or the initial velocity at each vertex [m/s]

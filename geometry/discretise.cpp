@@ -171,23 +171,6 @@ double fit_spacing(const Polyline& line, std::size_t m, double s_0, const std::s
     return s;
 }
 
-[[noreturn]] void throw_too_short(const std::string& label, double L, double s_0, bool closed,
-                                  std::size_t n_centres) {
-    std::ostringstream message;
-    message.precision(6);
-    message << label << ": ";
-    if (closed) {
-        message << "ring of length " << L << " m holds only " << n_centres
-                << " spheres at spacing s_0 = " << s_0 << " m; a ring needs at least three";
-    } else if (L < s_0) {
-        message << "curve length " << L << " m is shorter than one spacing s_0 = " << s_0 << " m";
-    } else {
-        message << "curve of length " << L << " m stays within one spacing s_0 = " << s_0
-                << " m of its start, so no second sphere fits";
-    }
-    throw GeometryError(message.str());
-}
-
 }  // namespace
 
 SphereChain discretise(const Centreline& curve, double s_0, Fit fit) {
@@ -205,7 +188,7 @@ SphereChain discretise(const Centreline& curve, double s_0, Fit fit) {
 
     std::vector<Position> centres = walk(line, curve.closed, s_0);
     if (centres.size() < min_centres) {
-        throw_too_short(curve.label, L, s_0, curve.closed, centres.size());
+        throw too_short_error(curve.label, L, s_0, curve.closed, centres.size());
     }
     double s = s_0;
     if (fit == Fit::length) {
@@ -214,7 +197,8 @@ SphereChain discretise(const Centreline& curve, double s_0, Fit fit) {
         const double remainder = L - line.arc(centres.back());
         const std::size_t m = centres.size() - 1 + std::size_t(std::lround(remainder / s_0));
         const std::size_t n_centres = curve.closed ? m : m + 1;
-        if (n_centres < min_centres) throw_too_short(curve.label, L, s_0, curve.closed, n_centres);
+        if (n_centres < min_centres)
+            throw too_short_error(curve.label, L, s_0, curve.closed, n_centres);
         s = fit_spacing(line, m, s_0, curve.label);
         centres.resize(1);
         for (std::size_t i = 1; i < m; ++i) {

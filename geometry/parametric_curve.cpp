@@ -195,23 +195,6 @@ class SampledCurve {
     std::vector<double> arc_;      ///< arc length at each sample [m]
 };
 
-[[noreturn]] void throw_too_short(const std::string& label, double L, double s_0, bool closed,
-                                  std::size_t n_centres) {
-    std::ostringstream message;
-    message.precision(6);
-    message << label << ": ";
-    if (closed) {
-        message << "ring of length " << L << " m holds only " << n_centres
-                << " spheres at spacing s_0 = " << s_0 << " m; a ring needs at least three";
-    } else if (L < s_0) {
-        message << "curve length " << L << " m is shorter than one spacing s_0 = " << s_0 << " m";
-    } else {
-        message << "curve of length " << L << " m stays within one spacing s_0 = " << s_0
-                << " m of its start, so no second sphere fits";
-    }
-    throw GeometryError(message.str());
-}
-
 /// The centres of a plain walk with spacing s (Fit::spacing).
 std::vector<Position> walk(const SampledCurve& curve, bool closed, double s) {
     std::vector<Position> centres{curve.start()};
@@ -306,14 +289,15 @@ SphereChain discretise(const ParametricCurve& curve, double s_0, Fit fit) {
 
     std::vector<Position> centres = walk(sampled, curve.closed, s_0);
     if (centres.size() < min_centres) {
-        throw_too_short(curve.label, L, s_0, curve.closed, centres.size());
+        throw too_short_error(curve.label, L, s_0, curve.closed, centres.size());
     }
     double s = s_0;
     if (fit == Fit::length) {
         const double remainder = L - sampled.arc(centres.back());
         const std::size_t m = centres.size() - 1 + std::size_t(std::lround(remainder / s_0));
         const std::size_t n_centres = curve.closed ? m : m + 1;
-        if (n_centres < min_centres) throw_too_short(curve.label, L, s_0, curve.closed, n_centres);
+        if (n_centres < min_centres)
+            throw too_short_error(curve.label, L, s_0, curve.closed, n_centres);
         LengthFit length_fit{sampled, m, sampled.samples().back().x, {}};
         s = solve_length_fit(length_fit, s_0, curve.label, L);
         centres = length_fit.centres;

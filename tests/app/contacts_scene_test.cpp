@@ -2,8 +2,6 @@
 // walls, the [contacts] table with their errors, and which terms assemble_terms builds: the
 // sphere-sphere contacts only when two unbonded spheres can meet (docs/contact_model.md).
 
-#include <stdlib.h>  // mkdtemp
-
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <filesystem>
@@ -14,33 +12,15 @@
 
 #include "app/build_model.hpp"
 #include "app/scene.hpp"
+#include "tests/app/temp_dir.hpp"
 
 namespace fs = std::filesystem;
 using Catch::Matchers::Contains;
+using fiberdem::test::TempDir;
 using namespace fiberdem;
 using namespace fiberdem::app;
 
 namespace {
-
-struct TempDir {
-    fs::path path;
-    TempDir() {
-        std::string pattern = (fs::temp_directory_path() / "fiberdem_contacts_XXXXXX").string();
-        REQUIRE(mkdtemp(pattern.data()) != nullptr);
-        path = pattern;
-    }
-    ~TempDir() {
-        std::error_code ec;
-        fs::remove_all(path, ec);
-    }
-    TempDir(const TempDir&) = delete;
-    TempDir& operator=(const TempDir&) = delete;
-    fs::path write(const fs::path& relative, std::string_view text) const {
-        const fs::path file = path / relative;
-        std::ofstream(file) << text;
-        return file;
-    }
-};
 
 constexpr std::string_view head = R"([simulation]
 duration = 1

@@ -4,8 +4,6 @@
 
 #include "app/fiber_source.hpp"
 
-#include <stdlib.h>  // mkdtemp
-
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <filesystem>
@@ -14,33 +12,15 @@
 
 #include "app/build_model.hpp"
 #include "geometry/triangle_mesh.hpp"
+#include "tests/app/temp_dir.hpp"
 
 namespace fs = std::filesystem;
+using fiberdem::test::TempDir;
 using namespace fiberdem;
 using namespace fiberdem::app;
 using Catch::Matchers::Contains;
 
 namespace {
-
-struct TempDir {
-    fs::path path;
-    TempDir() {
-        std::string pattern = (fs::temp_directory_path() / "fiberdem_source_XXXXXX").string();
-        REQUIRE(mkdtemp(pattern.data()) != nullptr);
-        path = pattern;
-    }
-    ~TempDir() {
-        std::error_code ec;
-        fs::remove_all(path, ec);
-    }
-    TempDir(const TempDir&) = delete;
-    TempDir& operator=(const TempDir&) = delete;
-    fs::path write(const fs::path& relative, const std::string& text) const {
-        const fs::path file = path / relative;
-        std::ofstream(file) << text;
-        return file;
-    }
-};
 
 const std::string head = R"(
 [simulation]

@@ -3,13 +3,13 @@
 
 #include "app/scene.hpp"
 
-#include <stdlib.h>  // mkdtemp
-
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <fstream>
 #include <string>
 #include <string_view>
+
+#include "tests/app/temp_dir.hpp"
 
 namespace fs = std::filesystem;
 using Catch::Matchers::Contains;
@@ -18,32 +18,9 @@ using fiberdem::Vec3;
 using fiberdem::app::load_scene;
 using fiberdem::app::Scene;
 using fiberdem::app::SceneError;
+using fiberdem::test::TempDir;
 
 namespace {
-
-/// A fresh directory under the system temp folder, removed with everything in it.
-struct TempDir {
-    fs::path path;
-
-    TempDir() {
-        std::string pattern = (fs::temp_directory_path() / "fiberdem_scene_XXXXXX").string();
-        REQUIRE(mkdtemp(pattern.data()) != nullptr);
-        path = pattern;
-    }
-    ~TempDir() {
-        std::error_code ec;
-        fs::remove_all(path, ec);
-    }
-    TempDir(const TempDir&) = delete;
-    TempDir& operator=(const TempDir&) = delete;
-
-    fs::path write(const fs::path& relative, std::string_view text) const {
-        const fs::path file = path / relative;
-        fs::create_directories(file.parent_path());
-        std::ofstream(file) << text;
-        return file;
-    }
-};
 
 /// Every key, none at its default.
 constexpr std::string_view full_scene = R"(
