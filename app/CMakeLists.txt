@@ -10,6 +10,7 @@ add_library(fiberdem_app STATIC
   build_model.cpp
   fiber_source.cpp
   run.cpp
+  run_report.cpp
   cli.cpp
   output/vtu_writer.cpp
   output/pvd_collection.cpp
