@@ -23,34 +23,24 @@ inline double safe_sqrt(double x) {
     return std::sqrt(x > 0.0 ? x : 0.0);
 }
 
-/// The rotation by `phi` [rad] (axis * angle) for |phi|^2 = angle2 < 3.6e-3 (0.06 rad): the
-/// series of cos(h) and sin(h)/(2h), h = angle/2, to h^6 is exact to round-off there (the next
-/// term is below 2e-17) and saves the sine and cosine of every time step. S: double or Lanes.
-template <class S>
-inline Eigen::Quaternion<S> quat_from_small_rotation(const Eigen::Matrix<S, 3, 1>& phi,
-                                                     const S& angle2) {
-    // Multiplications by the reciprocals, not divisions: this runs for every sphere and step.
-    const S h2 = S(0.25) * angle2;
-    const S c =
-        S(1.0) - S(0.5) * h2 * (S(1.0) - S(1.0 / 12.0) * h2 * (S(1.0) - S(1.0 / 30.0) * h2));
-    const S s_over_angle =
-        S(0.5) * (S(1.0) - S(1.0 / 6.0) * h2 *
-                               (S(1.0) - S(1.0 / 20.0) * h2 * (S(1.0) - S(1.0 / 42.0) * h2)));
-    return Eigen::Quaternion<S>(c, s_over_angle * phi.x(), s_over_angle * phi.y(),
-                                s_over_angle * phi.z());
-}
-
-/// Largest squared angle [rad^2] for quat_from_small_rotation.
-inline constexpr double small_rotation_limit2 = 3.6e-3;
-
 /// Quaternion of the rotation by the vector `phi` [rad] (axis * angle), exact for any angle.
+/// Below 0.06 rad the series of cos(h) and sin(h)/(2h), h = angle/2, to h^6 is exact to
+/// round-off (the next term is below 2e-17) and saves the sine and cosine of every time step.
 inline Quat quat_from_rotation_vector(const Vec3& phi) {
     const double angle2 = phi.squaredNorm();
-    if (angle2 < small_rotation_limit2) return quat_from_small_rotation(phi, angle2);
-    const double angle = std::sqrt(angle2);
-    const double s_over_angle = std::sin(0.5 * angle) / angle;
-    return Quat(std::cos(0.5 * angle), s_over_angle * phi.x(), s_over_angle * phi.y(),
-                s_over_angle * phi.z());
+    double c, s_over_angle;
+    if (angle2 < 3.6e-3) {
+        // Multiplications by the reciprocals, not divisions: this runs for every sphere and step.
+        const double h2 = 0.25 * angle2;
+        c = 1.0 - 0.5 * h2 * (1.0 - (1.0 / 12.0) * h2 * (1.0 - (1.0 / 30.0) * h2));
+        s_over_angle =
+            0.5 * (1.0 - (1.0 / 6.0) * h2 * (1.0 - (1.0 / 20.0) * h2 * (1.0 - (1.0 / 42.0) * h2)));
+    } else {
+        const double angle = std::sqrt(angle2);
+        c = std::cos(0.5 * angle);
+        s_over_angle = std::sin(0.5 * angle) / angle;
+    }
+    return Quat(c, s_over_angle * phi.x(), s_over_angle * phi.y(), s_over_angle * phi.z());
 }
 
 }  // namespace fiberdem

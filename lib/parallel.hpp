@@ -23,8 +23,6 @@ int available_cores();
 /// Starting the threads for a loop costs about 4 us here (a barrier 1.5 us): loops that take
 /// less than some tens of microseconds run on one thread. grain: the fewest items worth it.
 inline constexpr std::size_t default_grain = 2 * parallel_block;
-/// For loops of a few nanoseconds per item (zeroing, gravity).
-inline constexpr std::size_t cheap_grain = 64 * parallel_block;
 
 /// Runs body(begin, end) over [0, n) in blocks of parallel_block, blocks spread over the threads
 /// when n >= grain.

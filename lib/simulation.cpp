@@ -45,7 +45,6 @@ double seconds(Clock::time_point from, Clock::time_point to) {
 }  // namespace
 
 TermEnergy Simulation::evaluate_forces(double dt) {
-    auto t = profiling_ ? Clock::now() : Clock::time_point{};
     // The accumulators start at zero: kick_drift zeroes them once it has used the old forces
     // (which saves a pass over the spheres), and a new size starts from zero.
     const std::size_t n = p_.size();
@@ -56,12 +55,10 @@ TermEnergy Simulation::evaluate_forces(double dt) {
         for (auto& term : terms_) sum += term->compute(p_, ft_, ctx);
         return sum;
     }
-    auto now = Clock::now();
-    profile_.integration_seconds += seconds(t, now);  // zeroing the accumulators
-    t = now;
+    auto t = Clock::now();
     for (std::size_t k = 0; k < terms_.size(); ++k) {
         sum += terms_[k]->compute(p_, ft_, ctx);
-        now = Clock::now();
+        const auto now = Clock::now();
         profile_.term_seconds[k] += seconds(t, now);
         t = now;
     }
@@ -86,10 +83,7 @@ void Simulation::step() {
     energy_.work += 0.5 * dt_ * (work_power_ + e.work);
     work_power_ = e.work;
     check();
-    if (profiling_) {
-        profile_.integration_seconds += seconds(t0, t1) + seconds(t2, t3);
-        profile_.check_seconds += seconds(t3, Clock::now());
-    }
+    if (profiling_) profile_.integration_seconds += seconds(t0, t1) + seconds(t2, t3);
 }
 
 void Simulation::check() {

@@ -57,8 +57,7 @@ class Simulation {
     /// reads per term and step: about 0.1 us, against the tens of microseconds of a step).
     struct Profile {
         std::vector<double> term_seconds;  ///< per term, in the order of terms()
-        double integration_seconds = 0.0;  ///< kicks, drift, zeroing the forces
-        double check_seconds = 0.0;        ///< energy balance and divergence check
+        double integration_seconds = 0.0;  ///< kicks and drift (the drift zeroes the forces)
     };
     void enable_profile() {
         profiling_ = true;

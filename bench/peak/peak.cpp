@@ -209,6 +209,9 @@ volatile double g_sink;  // keeps every kernel's result alive
 struct Figure {
     std::string key, label, unit, detail;
     double value;
+    // The kernel's result and its closed form (FMA chains only): equal, the kernel ran the flops
+    // it is credited with.
+    double result = 0.0, expected = 0.0;
 };
 
 Figure fma_figure(bool avx2, bool have_fma, int threads, int reps, long iters) {
@@ -224,8 +227,18 @@ Figure fma_figure(bool avx2, bool have_fma, int threads, int reps, long iters) {
     const double flops = 2.0 * kChains * (avx2 ? 4 : 1) * static_cast<double>(iters) * threads;
     std::string detail = std::to_string(kChains) + " chains";
     if (!avx2) detail += have_fma ? ", vfmadd..sd" : ", mulsd + addsd (no FMA on this CPU)";
-    return {avx2 ? "fma_avx2_gflops" : "fma_scalar_gflops", avx2 ? "FMA, AVX2" : "FMA, scalar",
-            "GFLOP/s", detail, flops / secs * 1e-9};
+    // Chain k starts at 0.1 k: after n steps a = F + (0.1 k - F) b^n with F = c / (1 - b).
+    const double F = c / (1.0 - b), bn = std::pow(b, static_cast<double>(iters));
+    double expected = 0.0;
+    for (int k = 0; k < kChains; ++k) expected += F + (0.1 * k - F) * bn;
+    expected *= avx2 ? 4 : 1;
+    return {avx2 ? "fma_avx2_gflops" : "fma_scalar_gflops",
+            avx2 ? "FMA, AVX2" : "FMA, scalar",
+            "GFLOP/s",
+            detail,
+            flops / secs * 1e-9,
+            g_sink,
+            expected};
 }
 
 Figure triad_figure(const std::string& key, const std::string& label, std::size_t bytes_total,
@@ -342,6 +355,14 @@ int main(int argc, char** argv) {
         for (std::size_t i = 0; i < figs.size(); ++i)
             std::fprintf(out, "%s\n    \"%s\": \"%s\"", i ? "," : "", figs[i].key.c_str(),
                          json_escape(figs[i].detail).c_str());
+        std::fprintf(out, "\n  },\n  \"fma_check\": {");
+        bool first = true;
+        for (const auto& f : figs)
+            if (f.expected != 0.0) {
+                std::fprintf(out, "%s\n    \"%s\": [%.17g, %.17g]", first ? "" : ",", f.key.c_str(),
+                             f.result, f.expected);
+                first = false;
+            }
         std::fprintf(out, "\n  }\n}\n");
         if (std::fclose(out) != 0) {
             std::fprintf(stderr, "fiberdem_peak: error writing %s\n", json.c_str());

@@ -1,7 +1,5 @@
 #include "lib/contact/sphere_contact_term.hpp"
 
-#include <omp.h>
-
 #include <algorithm>
 #include <cassert>
 #include <chrono>
@@ -159,36 +157,20 @@ TermEnergy SphereContactTerm::compute(const Particles& p, ForceTorque& ft, const
     const ContactRows rows{
         list_.row_start().data(), list_.partner().data(), inv_mass_.data(),       &pairs_,
         history_.data(),          partner_force_.data(),  partner_torque_.data(), touching_.data()};
-    // Pass 1 over the rows, pass 2 over the spheres, in one team of threads. Each thread takes a
-    // run of blocks of about equal work (listed pairs, plus one per row): contacts gather where
-    // fibers touch, not evenly by index. Which thread runs a block changes no result.
+    // Pass 1 over the rows, pass 2 over the spheres, in one team of threads. (Rows shared out by
+    // their listed pairs, or taken dynamically, measured no faster: the contacts term is bound
+    // by reading the partners' state, not by uneven work.)
     constexpr std::size_t rows_per_block = 128;
     const std::size_t blocks = (n + rows_per_block - 1) / rows_per_block;
     partial_.assign(blocks, SphereContactTerm::Partial{});
-    const auto& row_start = list_.row_start();
-    auto work_before = [&](std::size_t b) {  // work of blocks [0, b)
-        const std::size_t row = std::min(n, b * rows_per_block);
-        return static_cast<double>(row_start[row]) + static_cast<double>(row);
-    };
-    const double total_work = work_before(blocks);
 #pragma omp parallel if (n >= default_grain)
     {
-        const auto threads = static_cast<std::size_t>(omp_get_num_threads());
-        const auto t = static_cast<std::size_t>(omp_get_thread_num());
-        // This thread's blocks: those whose start lies in its share of the work.
-        std::size_t b0 = 0, b1 = 0;
-        for (std::size_t b = 0; b < blocks; ++b) {
-            const auto owner = static_cast<std::size_t>(static_cast<double>(threads) *
-                                                        work_before(b) / (total_work + 1.0));
-            if (owner < t) b0 = b + 1;
-            if (owner <= t) b1 = b + 1;
-        }
-        for (std::size_t b = b0; b < b1; ++b) {
-            const std::size_t begin = b * rows_per_block;
-            partial_[b] =
+#pragma omp for schedule(static)
+        for (std::ptrdiff_t b = 0; b < static_cast<std::ptrdiff_t>(blocks); ++b) {
+            const std::size_t begin = static_cast<std::size_t>(b) * rows_per_block;
+            partial_[static_cast<std::size_t>(b)] =
                 contact_rows(p, ft, rows, ctx.dt, begin, std::min(n, begin + rows_per_block));
         }
-#pragma omp barrier
         // Every sphere adds what its pairs as partner left, in ascending row order. The order of
         // the additions into a sphere is fixed (own row, then as partner), whatever the threads.
 #pragma omp for schedule(static)

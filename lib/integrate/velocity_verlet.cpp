@@ -17,38 +17,31 @@ void VelocityVerlet::cache_inverse_masses(const Particles& p) {
 
 namespace {
 
-/// One sphere of kick_drift_range.
-[[gnu::always_inline]] inline void kick_drift_one(Particles& p, ForceTorque& ft, double dt,
-                                                  const double* inv_mass, const double* inv_inertia,
-                                                  Vec3* v_half, Vec3* omega_half, std::size_t i) {
-    const double h = 0.5 * dt;
-    const Vec3 a = inv_mass[i] * ft.force[i];
-    const Vec3 alpha = inv_inertia[i] * ft.torque[i];
-    ft.force[i] = ft.torque[i] = Vec3::Zero();  // used: ready for the next evaluation
-    if (p.fixed[i]) {
-        v_half[i] = omega_half[i] = Vec3::Zero();
-        return;
-    }
-    v_half[i] = p.velocity[i] + h * a;
-    omega_half[i] = p.angular_velocity[i] + h * alpha;
-    p.position[i] += dt * v_half[i];
-    // Isotropic inertia: omega is constant during the drift, so the rotation is exact.
-    Quat q = quat_from_rotation_vector(dt * omega_half[i]) * p.orientation[i];
-    // |q|^2 = 1 + O(1e-16): one Newton step for 1/|q| renormalises to round-off without a
-    // square root or a division.
-    q.coeffs() *= 1.5 - 0.5 * q.squaredNorm();
-    p.orientation[i] = q;
-    p.velocity[i] = v_half[i] + h * a;
-    p.angular_velocity[i] = omega_half[i] + h * alpha;
-}
-
 FIBERDEM_HOT_LOOP void kick_drift_range(Particles& p, ForceTorque& ft, double dt,
                                         const double* inv_mass, const double* inv_inertia,
                                         Vec3* v_half, Vec3* omega_half, std::size_t begin,
                                         std::size_t end) {
-    // Four spheres at a time in Lanes measured no faster (the loop streams memory); kept scalar.
-    for (std::size_t i = begin; i < end; ++i)
-        kick_drift_one(p, ft, dt, inv_mass, inv_inertia, v_half, omega_half, i);
+    const double h = 0.5 * dt;
+    for (std::size_t i = begin; i < end; ++i) {
+        const Vec3 a = inv_mass[i] * ft.force[i];
+        const Vec3 alpha = inv_inertia[i] * ft.torque[i];
+        ft.force[i] = ft.torque[i] = Vec3::Zero();  // used: ready for the next evaluation
+        if (p.fixed[i]) {
+            v_half[i] = omega_half[i] = Vec3::Zero();
+            continue;
+        }
+        v_half[i] = p.velocity[i] + h * a;
+        omega_half[i] = p.angular_velocity[i] + h * alpha;
+        p.position[i] += dt * v_half[i];
+        // Isotropic inertia: omega is constant during the drift, so the rotation is exact.
+        Quat q = quat_from_rotation_vector(dt * omega_half[i]) * p.orientation[i];
+        // |q|^2 = 1 + O(1e-16): one Newton step for 1/|q| renormalises to round-off without a
+        // square root or a division.
+        q.coeffs() *= 1.5 - 0.5 * q.squaredNorm();
+        p.orientation[i] = q;
+        p.velocity[i] = v_half[i] + h * a;
+        p.angular_velocity[i] = omega_half[i] + h * alpha;
+    }
 }
 
 FIBERDEM_HOT_LOOP double kick_range(Particles& p, const ForceTorque& ft, double dt,

@@ -109,6 +109,14 @@ def peak(exe):
         keys.append("fma_avx2_gflops")
     for k in keys:
         check(positive(data.get(k)), f"{k} = {data.get(k)}")
+    # Each FMA kernel's result against the closed form of its 12 chains a <- b a + c: the kernel
+    # did the iterations (and so the flops) it is credited with. Round-off of the contraction
+    # grows to about eps / (1 - b) = 1e-10.
+    fma_keys = [k for k in keys if k.startswith("fma_")]
+    for k in fma_keys:
+        result, expected = data["fma_check"][k]
+        check(abs(result - expected) <= 1e-8 * abs(expected),
+              f"{k}: kernel result {result} against the closed form {expected}")
     printed = re.findall(r"^(FMA, \w+|triad, [\w ]+?)\s+([0-9.]+)\s+(GFLOP/s|GB/s)", p.stdout, re.M)
     check(len(printed) == len(keys), f"printed table:\n{p.stdout}")
     check(all(float(v) > 0 for _, v, _ in printed), f"non-positive figure:\n{p.stdout}")
