@@ -163,6 +163,8 @@ Model build_model(const Scene& scene) {
             m.walls.push_back(rectangle_wall(w.point, w.normal, w.axis, w.half_u, w.half_v,
                                              m.contact_materials[w.material], motion));
     }
+    m.particles.shrink_to_fit();
+    m.bonds.shrink_to_fit();
     return m;
 }
 

@@ -167,6 +167,12 @@ std::unique_ptr<ForceTerm> make_bond_term(Bonds& bonds, bool bending, bool dampi
 
 BondObservables observe_bonds(const Particles& p, const Bonds& bonds, bool bending) {
     BondObservables o;
+    // Exactly sized: these arrays exist during an output step, on top of the whole state.
+    const std::size_t n = bonds.size() - bonds.broken;
+    for (auto* v : {&o.normal_force, &o.shear_force, &o.bending_moment, &o.twist_moment, &o.strain,
+                    &o.energy})
+        v->reserve(n);
+    o.bond.reserve(n);
     for (std::size_t b = 0; b < bonds.size(); ++b) {
         if (!bonds.intact[b]) continue;
         const BondEnds e = gather(p, bonds.i[b], bonds.j[b]);

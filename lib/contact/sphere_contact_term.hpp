@@ -19,10 +19,11 @@ namespace fiberdem {
 /// per listed pair, carried over to the new list at every rebuild (pairs that stay listed keep
 /// it), rotated onto the current tangent plane at every step and dropped when the contact opens.
 /// Cost per listed pair: one squared distance; per contact one hertz_mindlin (about 100 flops),
-/// 2 gathers and 2 scatters. No allocation per step. Rows run on the threads (lib/parallel.hpp):
-/// a row's own sphere takes its forces at once, the partner's wait in the pair's slot and are
-/// added in a second pass over the spheres, so that no two threads write one sphere and every
-/// sum has the same order on any number of threads.
+/// 2 gathers and 2 scatters. No allocation per step. On one thread the partner's forces go
+/// straight into the spheres. On several (lib/parallel.hpp), a row's own sphere takes its forces
+/// at once, the partner's wait in the pair's slot and are added in a second pass over the
+/// spheres, so that no two threads write one sphere; both ways add every sum in the same order,
+/// so that a run gives bitwise the same result on any number of threads.
 class SphereContactTerm final : public ForceTerm {
   public:
     /// materials[k]: contact material of material index k. bonds: the bonds whose intact pairs
@@ -56,6 +57,8 @@ class SphereContactTerm final : public ForceTerm {
 
   private:
     void rebuild(const Particles& p);
+    /// The second pass's tables for the current list.
+    void transpose(std::size_t n);
 
     std::vector<ContactMaterial> materials_;
     HertzMindlinPairTable pairs_;
@@ -65,12 +68,13 @@ class SphereContactTerm final : public ForceTerm {
     std::size_t broken_at_build_ = 0;
     std::vector<Vec3> history_, old_history_;
     std::vector<double> inv_mass_;  ///< 0 for fixed spheres
-    // Second pass: for sphere j, the slots k where it is the partner are
-    // partner_slot_[partner_start_[j] .. partner_start_[j+1]); slot k holds the force and torque
-    // on the partner of listed pair k, valid when touching_[k].
+    // Second pass (several threads only): for sphere j, the slots k where it is the partner are
+    // partner_slot_[partner_start_[j] .. partner_start_[j+1]), in descending row order; slot k
+    // holds the force and torque on the partner of listed pair k, valid when touching_[k].
     std::vector<std::int32_t> partner_start_, partner_slot_;
     std::vector<Vec3> partner_force_, partner_torque_;
     std::vector<std::uint8_t> touching_;
+    bool transposed_ = false;  ///< the tables above are those of the current list
     double rebuild_seconds_ = 0.0;
     std::vector<Partial> partial_;  ///< per block of rows, added in block order
     std::size_t contacts_ = 0;

@@ -30,6 +30,18 @@ struct Bonds {
     }
 
     std::size_t size() const { return i.size(); }
+
+    /// Gives back the arrays' growth reserve once the bonds are all added (as
+    /// Particles::shrink_to_fit).
+    void shrink_to_fit() {
+        i.shrink_to_fit();
+        j.shrink_to_fit();
+        rest_of.shrink_to_fit();
+        rests.shrink_to_fit();
+        kind.shrink_to_fit();
+        kinds.shrink_to_fit();
+        intact.shrink_to_fit();
+    }
     std::size_t count_intact() const {
         std::size_t n = 0;
         for (auto f : intact) n += f;

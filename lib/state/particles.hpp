@@ -23,6 +23,21 @@ struct Particles {
 
     std::size_t size() const { return position.size(); }
 
+    /// Gives back the arrays' growth reserve once the spheres are all added: after push_back,
+    /// up to half of each array is spare capacity (a fifth of a 50,000-sphere pile's memory).
+    void shrink_to_fit() {
+        position.shrink_to_fit();
+        velocity.shrink_to_fit();
+        angular_velocity.shrink_to_fit();
+        orientation.shrink_to_fit();
+        radius.shrink_to_fit();
+        mass.shrink_to_fit();
+        inertia.shrink_to_fit();
+        fiber_id.shrink_to_fit();
+        material.shrink_to_fit();
+        fixed.shrink_to_fit();
+    }
+
     /// Appends one sphere at rest with identity orientation. Mass from density [kg/m^3].
     std::size_t add(const Vec3& x, double r, double density, std::int32_t fiber, std::int32_t mat) {
         const double m = density * 4.0 / 3.0 * pi * r * r * r;
