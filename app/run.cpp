@@ -194,9 +194,9 @@ RunStatus run_scene(const RunOptions& opt) {
     double output_seconds = 0.0;
     auto output = [&]() {
         const auto t0 = Clock::now();
-        const BondObservables obs = observe_bonds(sim.particles(), model.bonds, model.bending);
-        writer.write_step(output_index++, sim.time(), sim.particles(), sim.forces(), model.bonds,
-                          obs);
+        writer.write_step(
+            output_index++, sim.time(), sim.particles(), sim.forces(), model.bonds,
+            [&]() { return observe_bonds(sim.particles(), model.bonds, model.bending); });
         const EnergyBalance& e = sim.energy();
         const Momentum mom = momentum(sim.particles());
         std::vector<double> row = {static_cast<double>(sim.steps()),

@@ -47,6 +47,12 @@ void SeriesWriter::write_walls(const WallMesh& walls) {
 void SeriesWriter::write_step(std::size_t index, double time, const Particles& particles,
                               const ForceTorque& ft, const Bonds& bonds,
                               const BondObservables& observables) {
+    write_step(index, time, particles, ft, bonds, [&]() { return observables; });
+}
+
+void SeriesWriter::write_step(std::size_t index, double time, const Particles& particles,
+                              const ForceTorque& ft, const Bonds& bonds,
+                              const std::function<BondObservables()>& observe) {
     // Check the time first, so a rejected step leaves no file behind.
     if (!std::isfinite(time) ||
         (!particles_.entries().empty() && !(time > particles_.entries().back().time))) {
@@ -61,7 +67,7 @@ void SeriesWriter::write_step(std::size_t index, double time, const Particles& p
     const std::string particles_file = numbered_file("particles", index);
     const std::string bonds_file = numbered_file("bonds", index);
     write_particles_vtu(directory_ / particles_file, particles, ft);
-    write_bonds_vtu(directory_ / bonds_file, particles, bonds, observables);
+    write_bonds_vtu(directory_ / bonds_file, particles, bonds, observe());
     particles_.add(time, particles_file);
     bonds_.add(time, bonds_file);
     particles_.write();

@@ -4,6 +4,7 @@
 
 #include <cstddef>
 #include <filesystem>
+#include <functional>
 #include <nlohmann/json_fwd.hpp>
 #include <string>
 
@@ -38,6 +39,13 @@ class SeriesWriter {
     /// writing fails (see write_particles_vtu, write_bonds_vtu).
     void write_step(std::size_t index, double time, const Particles& particles,
                     const ForceTorque& ft, const Bonds& bonds, const BondObservables& observables);
+
+    /// As above, with the bond observables made by `observe` once the particles file is written:
+    /// the two files' temporary arrays then never exist at once (a run's peak memory is that of
+    /// an output step).
+    void write_step(std::size_t index, double time, const Particles& particles,
+                    const ForceTorque& ft, const Bonds& bonds,
+                    const std::function<BondObservables()>& observe);
 
     const std::filesystem::path& directory() const { return directory_; }
 

@@ -229,6 +229,7 @@ void write_particles_vtu(const std::filesystem::path& path, const Particles& par
 
     // One vertex cell per sphere, on its own point.
     vtkNew<vtkCellArray> cells;
+    cells->Use32BitStorage();  // ids fit (check_fits_int): half the memory of 64-bit cells
     cells->AllocateExact(static_cast<vtkIdType>(n), static_cast<vtkIdType>(n));
     for (std::size_t k = 0; k < n; ++k) {
         const vtkIdType id = static_cast<vtkIdType>(k);
@@ -283,6 +284,7 @@ void write_bonds_vtu(const std::filesystem::path& path, const Particles& particl
 
     // One line per listed bond, between the two sphere centres (point id = sphere id).
     vtkNew<vtkCellArray> cells;
+    cells->Use32BitStorage();
     cells->AllocateExact(static_cast<vtkIdType>(n_listed), static_cast<vtkIdType>(2 * n_listed));
     for (std::size_t k = 0; k < n_listed; ++k) {
         const std::int32_t b = observables.bond[k];

@@ -11,7 +11,6 @@ namespace fiberdem {
 
 bool NeighborList::stale(const Particles& p) const {
     if (x_at_build_.size() != p.size() || builds_ == 0) return true;
-    const double limit2 = sqr(0.5 * skin_);
     struct Moved {
         bool any = false;
         Moved& operator+=(const Moved& o) {
@@ -19,25 +18,27 @@ bool NeighborList::stale(const Particles& p) const {
             return *this;
         }
     };
-    return parallel_reduce<Moved>(
-               p.size(),
-               [&](std::size_t begin, std::size_t end) {
-                   Moved m;
-                   for (std::size_t i = begin; i < end; ++i)
-                       m.any = m.any || (p.position[i] - x_at_build_[i]).squaredNorm() > limit2;
-                   return m;
-               })
+    return parallel_reduce<Moved>(p.size(),
+                                  [&](std::size_t begin, std::size_t end) {
+                                      Moved m;
+                                      for (std::size_t i = begin; i < end; ++i) {
+                                          const Vec3 moved = p.position[i] - origin_ -
+                                                             x_at_build_[i].cast<double>();
+                                          m.any = m.any || moved.squaredNorm() > allowed2_;
+                                      }
+                                      return m;
+                                  })
         .any;
 }
 
 void NeighborList::build(const Particles& p, const PairExclusions& exclusions) {
     const std::size_t n = p.size();
     ++builds_;
-    x_at_build_ = p.position;
     std::swap(row_start_, old_row_start_);
     std::swap(partner_, old_partner_);
     row_start_.assign(n + 1, 0);
     partner_.clear();
+    x_at_build_.clear();
     if (n == 0) return;
 
     // Grid: cells at least one cut-off wide over the spheres' bounding box; coarser when the
@@ -50,6 +51,13 @@ void NeighborList::build(const Particles& p, const PairExclusions& exclusions) {
         r_max = std::max(r_max, p.radius[i]);
     }
     const Vec3 extent = (hi - lo).cwiseMax(Vec3::Constant(1e-300));
+    // Offsets of at most `extent` rounded to float: each coordinate is off by at most 2^-24 of
+    // it (the bound is taken a little larger).
+    origin_ = lo;
+    x_at_build_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) x_at_build_[i] = (p.position[i] - lo).cast<float>();
+    const double rounding = std::sqrt(3.0) * 1.01 * 0x1p-24 * extent.maxCoeff();
+    allowed2_ = sqr(std::max(0.0, 0.5 * skin_ - rounding));
     const std::size_t max_cells = 8 * n + 64;
     double h = 2.0 * r_max + skin_;
     std::array<std::size_t, 3> dims{};
@@ -63,24 +71,23 @@ void NeighborList::build(const Particles& p, const PairExclusions& exclusions) {
     const double inv_h = 1.0 / h;
     const std::size_t cells = dims[0] * dims[1] * dims[2];
 
-    // Counting sort of the spheres by cell (stable: ascending index within a cell).
-    cell_of_.resize(n);
-    cell_start_.assign(cells + 1, 0);
+    // Counting sort of the spheres by cell (stable: ascending index within a cell). The cell
+    // arrays live only during the build.
+    std::vector<std::uint32_t> cell_of(n), cell_start(cells + 1, 0);
     for (std::size_t i = 0; i < n; ++i) {
         const Vec3 s = (p.position[i] - lo) * inv_h;
         const auto ix = std::min(dims[0] - 1, static_cast<std::size_t>(s.x()));
         const auto iy = std::min(dims[1] - 1, static_cast<std::size_t>(s.y()));
         const auto iz = std::min(dims[2] - 1, static_cast<std::size_t>(s.z()));
-        cell_of_[i] = static_cast<std::uint32_t>((iz * dims[1] + iy) * dims[0] + ix);
-        ++cell_start_[cell_of_[i] + 1];
+        cell_of[i] = static_cast<std::uint32_t>((iz * dims[1] + iy) * dims[0] + ix);
+        ++cell_start[cell_of[i] + 1];
     }
-    for (std::size_t c = 0; c < cells; ++c) cell_start_[c + 1] += cell_start_[c];
-    by_cell_.resize(n);
+    for (std::size_t c = 0; c < cells; ++c) cell_start[c + 1] += cell_start[c];
+    std::vector<std::int32_t> by_cell(n);
     {
-        std::vector<std::uint32_t>& fill = fill_;
-        fill.assign(cell_start_.begin(), cell_start_.end() - 1);
+        std::vector<std::uint32_t> fill(cell_start.begin(), cell_start.end() - 1);
         for (std::size_t i = 0; i < n; ++i)
-            by_cell_[fill[cell_of_[i]]++] = static_cast<std::int32_t>(i);
+            by_cell[fill[cell_of[i]]++] = static_cast<std::int32_t>(i);
     }
 
     // Pairs: each sphere scans the 27 cells around its own for partners j > i. Blocks of spheres
@@ -91,7 +98,7 @@ void NeighborList::build(const Particles& p, const PairExclusions& exclusions) {
     parallel_blocks(n, [&](std::size_t begin, std::size_t end) {
         std::vector<std::int32_t>& out = block_partners[begin / parallel_block];
         for (std::size_t i = begin; i < end; ++i) {
-            const std::size_t c = cell_of_[i];
+            const std::size_t c = cell_of[i];
             const std::size_t ix = c % dims[0], iy = (c / dims[0]) % dims[1],
                               iz = c / (dims[0] * dims[1]);
             const Vec3& x_i = p.position[i];
@@ -103,8 +110,8 @@ void NeighborList::build(const Particles& p, const PairExclusions& exclusions) {
                     for (std::size_t x = ix > 0 ? ix - 1 : 0; x <= std::min(ix + 1, dims[0] - 1);
                          ++x) {
                         const std::size_t cell = (z * dims[1] + y) * dims[0] + x;
-                        for (std::uint32_t k = cell_start_[cell]; k < cell_start_[cell + 1]; ++k) {
-                            const std::int32_t j = by_cell_[k];
+                        for (std::uint32_t k = cell_start[cell]; k < cell_start[cell + 1]; ++k) {
+                            const std::int32_t j = by_cell[k];
                             if (j <= static_cast<std::int32_t>(i)) continue;
                             if (fixed_i && p.fixed[j]) continue;
                             const double cut = r_i + p.radius[j];

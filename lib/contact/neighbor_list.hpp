@@ -18,7 +18,9 @@ class NeighborList {
     explicit NeighborList(double skin) : skin_(skin) {}
 
     /// True before the first build, when the sphere count changed, or when some sphere has moved
-    /// more than skin/2 since the last build. Cost: one squared distance per sphere.
+    /// more than skin/2 since the last build (less the rounding of the stored positions, at most
+    /// 2^-24 of the spheres' box: 1e-5 of the skin for a box 1,000 skins wide). Cost: one squared
+    /// distance per sphere.
     bool stale(const Particles& p) const;
 
     /// Rebuilds the list: pairs with |x_i - x_j| < r_i + r_j + skin. Cells are at least
@@ -61,14 +63,13 @@ class NeighborList {
     double skin_;
     std::size_t builds_ = 0;
     double cell_size_ = 0.0;
-    std::vector<Vec3> x_at_build_;
+    // Positions at the last build, as single-precision offsets from the corner of the spheres'
+    // box (12 bytes per sphere, not 24); the move allowed is skin/2 less their rounding.
+    std::vector<Eigen::Vector3f> x_at_build_;
+    Vec3 origin_ = Vec3::Zero();
+    double allowed2_ = 0.0;  ///< largest squared move that keeps the list valid [m^2]
     std::vector<std::int32_t> row_start_, partner_;
     std::vector<std::int32_t> old_row_start_, old_partner_;
-    // Cell list scratch, kept to avoid allocation at rebuilds.
-    std::vector<std::uint32_t> cell_of_;
-    std::vector<std::uint32_t> cell_start_;
-    std::vector<std::int32_t> by_cell_;
-    std::vector<std::uint32_t> fill_;
 };
 
 }  // namespace fiberdem

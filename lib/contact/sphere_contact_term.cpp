@@ -81,7 +81,6 @@ namespace {
 struct ContactRows {
     const std::int32_t* row_start;
     const std::int32_t* partner;
-    const double* inv_mass;
     const HertzMindlinPairTable* pairs;
     Vec3* history;
     Vec3* partner_force;   ///< force on the partner j of each slot (Scatter = false)
@@ -127,12 +126,17 @@ FIBERDEM_HOT_LOOP SphereContactTerm::Partial contact_rows(const Particles& p, Fo
             const Vec3 v_rel = p.velocity[i] + p.angular_velocity[i].cross(arm_i) - p.velocity[j] -
                                p.angular_velocity[j].cross(arm_j);
             const HertzMindlinPair& pair = (*c.pairs)(p.material[i], p.material[j]);
-            // R* = r_i r_j / (r_i + r_j) and m* = 1 / (1/m_i + 1/m_j) from one division.
-            const double inv_m_sum = c.inv_mass[i] + c.inv_mass[j];
-            const double q = 1.0 / (r_sum * inv_m_sum);
+            // R* = r_i r_j / (r_i + r_j) and m* = m_i m_j / (m_i + m_j) from one division; a
+            // fixed sphere counts as infinitely heavy (two fixed spheres are never listed).
+            const double m_i = p.mass[i], m_j = p.mass[j];
+            const double m_sum = m_i + m_j;
+            const double q = 1.0 / (r_sum * m_sum);
+            double m_star = m_i * m_j * r_sum * q;
+            if (p.fixed[i] | p.fixed[j]) [[unlikely]]
+                m_star = p.fixed[i] ? m_j : m_i;
             const HertzMindlinCoefficients coeff{
-                pair.Y_star, pair.G_star, r_i * p.radius[j] * inv_m_sum * q,
-                r_sum * q,   pair.beta,   pair.mu};
+                pair.Y_star, pair.G_star, r_i * p.radius[j] * m_sum * q,
+                m_star,      pair.beta,   pair.mu};
             const ContactResult r =
                 hertz_mindlin(coeff, ContactKinematics{delta, n_ji, v_rel}, c.history[k], dt);
             force_i += r.force_on_a;
@@ -160,10 +164,6 @@ FIBERDEM_HOT_LOOP SphereContactTerm::Partial contact_rows(const Particles& p, Fo
 
 TermEnergy SphereContactTerm::compute(const Particles& p, ForceTorque& ft, const StepContext& ctx) {
     const std::size_t n = p.size();
-    if (inv_mass_.size() != n) {
-        inv_mass_.resize(n);
-        for (std::size_t i = 0; i < n; ++i) inv_mass_[i] = p.fixed[i] ? 0.0 : 1.0 / p.mass[i];
-    }
     // A broken bond turns its pair into a contact pair: rebuild so that the list has it.
     // (A counter, not a scan of the bonds: this runs every step.)
     const bool bonds_changed = bonds_ != nullptr && bonds_->broken != broken_at_build_;
@@ -180,9 +180,9 @@ TermEnergy SphereContactTerm::compute(const Particles& p, ForceTorque& ft, const
     partial_.assign(blocks, SphereContactTerm::Partial{});
     const bool threads = n >= default_grain && thread_count() > 1;
     if (threads && !transposed_) transpose(n);
-    const ContactRows rows{
-        list_.row_start().data(), list_.partner().data(), inv_mass_.data(),       &pairs_,
-        history_.data(),          partner_force_.data(),  partner_torque_.data(), touching_.data()};
+    const ContactRows rows{list_.row_start().data(), list_.partner().data(), &pairs_,
+                           history_.data(),          partner_force_.data(),  partner_torque_.data(),
+                           touching_.data()};
     auto block_rows = [&](std::size_t b) {
         const std::size_t begin = b * rows_per_block;
         return std::pair{begin, std::min(n, begin + rows_per_block)};

@@ -67,7 +67,6 @@ class SphereContactTerm final : public ForceTerm {
     NeighborList list_;
     std::size_t broken_at_build_ = 0;
     std::vector<Vec3> history_, old_history_;
-    std::vector<double> inv_mass_;  ///< 0 for fixed spheres
     // Second pass (several threads only): for sphere j, the slots k where it is the partner are
     // partner_slot_[partner_start_[j] .. partner_start_[j+1]), in descending row order; slot k
     // holds the force and torque on the partner of listed pair k, valid when touching_[k].

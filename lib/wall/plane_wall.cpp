@@ -18,7 +18,8 @@ PlaneWallTerm::PlaneWallTerm(std::vector<PlaneWall> walls,
     : walls_(std::move(walls)),
       sphere_materials_(std::move(sphere_materials)),
       v_impact_(v_impact),
-      history_(walls_.size()),
+      touching_(walls_.size()),
+      next_(walls_.size()),
       wall_force_(walls_.size(), Vec3::Zero()),
       wall_contacts_(walls_.size(), 0) {
     for (PlaneWall& w : walls_) {
@@ -64,14 +65,22 @@ struct PlaneNow {
     Vec3 point, normal, axis_u, axis_v;
 };
 
-/// Spheres [begin, end) against one wall; each sphere writes only its own force and history.
+/// Spheres [begin, end) against one wall; each sphere writes only its own force. The spheres in
+/// contact take their history from `last` (the previous step's contacts, ascending) and leave
+/// it, advanced, in `found`.
 template <bool Bounded>
 FIBERDEM_HOT_LOOP PlanePartial plane_block(const PlaneWall& wall, const PlaneNow& at,
                                            const std::vector<HertzMindlinPair>& pairs,
                                            const Particles& p, ForceTorque& ft,
-                                           const StepContext& ctx, Vec3* history, std::size_t begin,
+                                           const StepContext& ctx,
+                                           const PlaneWallTerm::Touching& last,
+                                           PlaneWallTerm::Touching& found, std::size_t begin,
                                            std::size_t end) {
     PlanePartial part;
+    found.clear();
+    auto a = static_cast<std::size_t>(
+        std::lower_bound(last.sphere.begin(), last.sphere.end(), static_cast<std::int32_t>(begin)) -
+        last.sphere.begin());
     for (std::size_t i = begin; i < end; ++i) {
         if (p.fixed[i]) continue;
         const Vec3 d = p.position[i] - at.point;
@@ -102,14 +111,15 @@ FIBERDEM_HOT_LOOP PlanePartial plane_block(const PlaneWall& wall, const PlaneNow
                 }
             }
         }
-        if (delta <= 0.0) {
-            // The contact opened: its history is gone. (A read, not a store, for the many
-            // spheres far from the wall.)
-            if (history[i] != Vec3::Zero()) history[i] = Vec3::Zero();
-            continue;
-        }
+        if (delta <= 0.0) continue;  // no contact, or it opened: no history
+        const auto sphere = static_cast<std::int32_t>(i);
+        while (a < last.sphere.size() && last.sphere[a] < sphere) ++a;
+        Vec3 history = a < last.sphere.size() && last.sphere[a] == sphere ? last.history[a]
+                                                                          : Vec3(Vec3::Zero());
         const WallContactOutcome o = wall_contact(pairs[p.material[i]], p, i, delta, n, wall.motion,
-                                                  ctx.time, history[i], ctx.dt, ft);
+                                                  ctx.time, history, ctx.dt, ft);
+        found.sphere.push_back(sphere);
+        found.history.push_back(history);
         part.force_on_wall -= o.force_on_sphere;
         part.energy.potential += o.energy;
         part.energy.dissipation += o.dissipation;
@@ -125,8 +135,7 @@ template <bool Bounded>
 TermEnergy PlaneWallTerm::compute_wall(std::size_t w, const Particles& p, ForceTorque& ft,
                                        const StepContext& ctx) {
     const PlaneWall& wall = walls_[w];
-    auto& history = history_[w];
-    history.resize(p.size(), Vec3::Zero());
+    block_.resize((p.size() + parallel_block - 1) / parallel_block);
     // Where the wall is now.
     const WallPose pose = wall_pose(wall.motion, ctx.time);
     PlaneNow at;
@@ -134,10 +143,20 @@ TermEnergy PlaneWallTerm::compute_wall(std::size_t w, const Particles& p, ForceT
     at.normal = pose.direction_to_world(wall.normal);
     at.axis_u = pose.direction_to_world(wall.axis);
     at.axis_v = at.normal.cross(at.axis_u);
-    const PlanePartial sum = parallel_reduce<PlanePartial>(p.size(), [&](std::size_t begin,
-                                                                         std::size_t end) {
-        return plane_block<Bounded>(wall, at, pairs_[w], p, ft, ctx, history.data(), begin, end);
-    });
+    const PlanePartial sum =
+        parallel_reduce<PlanePartial>(p.size(), [&](std::size_t begin, std::size_t end) {
+            return plane_block<Bounded>(wall, at, pairs_[w], p, ft, ctx, touching_[w],
+                                        block_[begin / parallel_block], begin, end);
+        });
+    // The new contacts, joined in block order (ascending by sphere). The lists keep their
+    // capacity: no allocation per step once the contacts stop growing.
+    Touching& next = next_[w];
+    next.clear();
+    for (const Touching& b : block_) {
+        next.sphere.insert(next.sphere.end(), b.sphere.begin(), b.sphere.end());
+        next.history.insert(next.history.end(), b.history.begin(), b.history.end());
+    }
+    std::swap(touching_[w], next);
     wall_force_[w] = sum.force_on_wall;
     wall_contacts_[w] = sum.contacts;
     return sum.energy;

@@ -35,7 +35,8 @@ inline PlaneWall rectangle_wall(const Vec3& centre, const Vec3& normal, const Ve
 
 /// All plane walls against all free spheres. Cost per sphere and wall: one dot product (plane)
 /// or a clamp of two coordinates (rectangle), plus one Hertz–Mindlin evaluation in contact.
-/// Holds the tangential history per (wall, sphere); it is dropped when the contact opens.
+/// Holds the tangential history of the spheres touching each wall (32 bytes per contact, none
+/// for the spheres away from it); it is dropped when the contact opens.
 class PlaneWallTerm final : public ForceTerm {
   public:
     /// sphere_materials[k] is the contact material of material index k; v_impact [m/s] is the
@@ -54,6 +55,16 @@ class PlaneWallTerm final : public ForceTerm {
     const std::vector<std::size_t>& wall_contacts() const { return wall_contacts_; }
     const std::vector<PlaneWall>& walls() const { return walls_; }
 
+    /// Tangential histories of the spheres touching one wall, ascending by sphere.
+    struct Touching {
+        std::vector<std::int32_t> sphere;
+        std::vector<Vec3> history;  ///< tangential displacement [m]
+        void clear() {
+            sphere.clear();
+            history.clear();
+        }
+    };
+
   private:
     template <bool Bounded>
     TermEnergy compute_wall(std::size_t w, const Particles& p, ForceTorque& ft,
@@ -63,7 +74,9 @@ class PlaneWallTerm final : public ForceTerm {
     std::vector<ContactMaterial> sphere_materials_;
     std::vector<std::vector<HertzMindlinPair>> pairs_;  ///< [wall][sphere material]
     double v_impact_;
-    std::vector<std::vector<Vec3>> history_;  ///< [wall][sphere] tangential displacement [m]
+    std::vector<Touching> touching_;  ///< [wall], from the last evaluation
+    std::vector<Touching> next_;      ///< scratch for the next list
+    std::vector<Touching> block_;     ///< scratch: what each block of spheres found
     std::vector<Vec3> wall_force_;
     std::vector<std::size_t> wall_contacts_;
 };

@@ -104,6 +104,34 @@ TEST_CASE("sphere contacts: an elastic impact lasts the Hertz contact time withi
     CHECK(m.restitution == Approx(1.0).epsilon(1e-4));
 }
 
+TEST_CASE("sphere contacts: a sphere hitting a fixed one sees m* = its own mass", "[contact]") {
+    // A fixed sphere is infinitely heavy. The dashpot is calibrated with m*, the motion has the
+    // moving sphere's mass: the rebound has e only if m* = m_moving (with the two-body m* of the
+    // two masses, e came out 0.37 and 0.64, 23 % and 27 % too high).
+    const Vec3 n = Vec3(0.2, -1.0, 0.4).normalized();
+    const double v = 0.5;
+    for (const auto& [fixed, e] : {std::pair{0, 0.3}, std::pair{1, 0.5}}) {
+        Particles p = head_on(n, v, 1e-6);
+        const int moving = 1 - fixed;
+        p.fixed[static_cast<std::size_t>(fixed)] = 1;
+        p.velocity[static_cast<std::size_t>(fixed)] = Vec3::Zero();
+        p.velocity[static_cast<std::size_t>(moving)] = (fixed == 0 ? -v : v) * n;
+        std::vector<std::unique_ptr<ForceTerm>> terms;
+        terms.push_back(contacts({material(e)}));
+        const double m_star = p.mass[static_cast<std::size_t>(moving)];
+        const double t_c = test::hertz_contact_time(m_star, r_a * r_b / (r_a + r_b), Y_star, v);
+        Simulation sim(p, std::move(terms), t_c / 2000.0, 0.0);
+        auto overlap = [&] { return r_a + r_b - (p.position[1] - p.position[0]).norm(); };
+        auto approach = [&] { return -(p.velocity[1] - p.velocity[0]).dot(n); };
+        const auto m = test::run_impact(sim, overlap, approach, 10.0 * t_c);
+        REQUIRE(m.complete);
+        CHECK(m.restitution == Approx(e).epsilon(0.01));
+        CHECK(p.position[static_cast<std::size_t>(fixed)] ==
+              (fixed == 0 ? Vec3(0.001, -0.002, 0.003)
+                          : Vec3(Vec3(0.001, -0.002, 0.003) + (r_a + r_b + 1e-6) * n)));
+    }
+}
+
 TEST_CASE("sphere contacts: linear and angular momentum are conserved to round-off",
           "[contact][momentum]") {
     // Forces are pairwise opposite and the torques balance r x F exactly (both contact points
