@@ -22,25 +22,36 @@ FIBERDEM_HOT_LOOP void kick_drift_range(Particles& p, ForceTorque& ft, double dt
                                         Vec3* v_half, Vec3* omega_half, std::size_t begin,
                                         std::size_t end) {
     const double h = 0.5 * dt;
+    // Raw, non-aliasing pointers: through the vectors the compiler must reload every array's
+    // address after each store (a store could change a vector's own pointer).
+    Vec3* __restrict x = p.position.data();
+    Vec3* __restrict v = p.velocity.data();
+    Vec3* __restrict omega = p.angular_velocity.data();
+    Quat* __restrict q_of = p.orientation.data();
+    Vec3* __restrict force = ft.force.data();
+    Vec3* __restrict torque = ft.torque.data();
+    const std::uint8_t* __restrict fixed = p.fixed.data();
     for (std::size_t i = begin; i < end; ++i) {
-        const Vec3 a = inv_mass[i] * ft.force[i];
-        const Vec3 alpha = inv_inertia[i] * ft.torque[i];
-        ft.force[i] = ft.torque[i] = Vec3::Zero();  // used: ready for the next evaluation
-        if (p.fixed[i]) {
+        const Vec3 a = inv_mass[i] * force[i];
+        const Vec3 alpha = inv_inertia[i] * torque[i];
+        force[i] = torque[i] = Vec3::Zero();  // used: ready for the next evaluation
+        if (fixed[i]) {
             v_half[i] = omega_half[i] = Vec3::Zero();
             continue;
         }
-        v_half[i] = p.velocity[i] + h * a;
-        omega_half[i] = p.angular_velocity[i] + h * alpha;
-        p.position[i] += dt * v_half[i];
+        const Vec3 vh = v[i] + h * a;
+        const Vec3 wh = omega[i] + h * alpha;
+        v_half[i] = vh;
+        omega_half[i] = wh;
+        x[i] += dt * vh;
         // Isotropic inertia: omega is constant during the drift, so the rotation is exact.
-        Quat q = quat_from_rotation_vector(dt * omega_half[i]) * p.orientation[i];
+        Quat q = quat_from_rotation_vector(dt * wh) * q_of[i];
         // |q|^2 = 1 + O(1e-16): one Newton step for 1/|q| renormalises to round-off without a
         // square root or a division.
         q.coeffs() *= 1.5 - 0.5 * q.squaredNorm();
-        p.orientation[i] = q;
-        p.velocity[i] = v_half[i] + h * a;
-        p.angular_velocity[i] = omega_half[i] + h * alpha;
+        q_of[i] = q;
+        v[i] = vh + h * a;
+        omega[i] = wh + h * alpha;
     }
 }
 
