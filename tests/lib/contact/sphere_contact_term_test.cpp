@@ -57,6 +57,21 @@ Particles cluster(test::Random& rng) {
     return p;
 }
 
+/// One impact of the two spheres of p (from head_on) with restitution e, run at t_c / 2000 to
+/// its end; t_c is the Hertz time of effective mass m_star. Returns the measured impact and t_c.
+std::pair<test::MeasuredImpact, double> impact(Particles& p, const Vec3& n, double v, double e,
+                                               double m_star) {
+    std::vector<std::unique_ptr<ForceTerm>> terms;
+    terms.push_back(contacts({material(e)}));
+    const double t_c = test::hertz_contact_time(m_star, r_a * r_b / (r_a + r_b), Y_star, v);
+    Simulation sim(p, std::move(terms), t_c / 2000.0, 0.0);
+    auto overlap = [&] { return r_a + r_b - (p.position[1] - p.position[0]).norm(); };
+    auto approach = [&] { return -(p.velocity[1] - p.velocity[0]).dot(n); };
+    return {test::run_impact(sim, overlap, approach, 10.0 * t_c), t_c};
+}
+
+double two_body_mass(const Particles& p) { return p.mass[0] * p.mass[1] / (p.mass[0] + p.mass[1]); }
+
 }  // namespace
 
 TEST_CASE("sphere contacts: a normal impact rebounds with e = 0.3, 0.5, 0.9 within 1 %",
@@ -68,14 +83,7 @@ TEST_CASE("sphere contacts: a normal impact rebounds with e = 0.3, 0.5, 0.9 with
     const double v = 1.0;  // [m/s]
     for (const double e : {0.3, 0.5, 0.9}) {
         Particles p = head_on(n, v, 1e-6);
-        std::vector<std::unique_ptr<ForceTerm>> terms;
-        terms.push_back(contacts({material(e)}));
-        const double m_star = p.mass[0] * p.mass[1] / (p.mass[0] + p.mass[1]);
-        const double t_c = test::hertz_contact_time(m_star, r_a * r_b / (r_a + r_b), Y_star, v);
-        Simulation sim(p, std::move(terms), t_c / 2000.0, 0.0);
-        auto overlap = [&] { return r_a + r_b - (p.position[1] - p.position[0]).norm(); };
-        auto approach = [&] { return -(p.velocity[1] - p.velocity[0]).dot(n); };
-        const auto m = test::run_impact(sim, overlap, approach, 10.0 * t_c);
+        const auto [m, t_c] = impact(p, n, v, e, two_body_mass(p));
         REQUIRE(m.complete);
         std::cout << "[measured] sphere-sphere, e = " << e << ": restitution " << m.restitution
                   << " (error " << (m.restitution / e - 1.0) * 100.0 << " %)\n";
@@ -89,14 +97,7 @@ TEST_CASE("sphere contacts: an elastic impact lasts the Hertz contact time withi
     const Vec3 n = Vec3(-0.3, 0.2, 1.0).normalized();
     const double v = 0.3;
     Particles p = head_on(n, v, 1e-6);
-    std::vector<std::unique_ptr<ForceTerm>> terms;
-    terms.push_back(contacts({material(1.0)}));
-    const double m_star = p.mass[0] * p.mass[1] / (p.mass[0] + p.mass[1]);
-    const double t_c = test::hertz_contact_time(m_star, r_a * r_b / (r_a + r_b), Y_star, v);
-    Simulation sim(p, std::move(terms), t_c / 2000.0, 0.0);
-    auto overlap = [&] { return r_a + r_b - (p.position[1] - p.position[0]).norm(); };
-    auto approach = [&] { return -(p.velocity[1] - p.velocity[0]).dot(n); };
-    const auto m = test::run_impact(sim, overlap, approach, 10.0 * t_c);
+    const auto [m, t_c] = impact(p, n, v, 1.0, two_body_mass(p));
     REQUIRE(m.complete);
     std::cout << "[measured] sphere-sphere, e = 1: contact time " << m.duration << " s, Hertz "
               << t_c << " s (error " << (m.duration / t_c - 1.0) * 100.0 << " %)\n";
@@ -116,14 +117,7 @@ TEST_CASE("sphere contacts: a sphere hitting a fixed one sees m* = its own mass"
         p.fixed[static_cast<std::size_t>(fixed)] = 1;
         p.velocity[static_cast<std::size_t>(fixed)] = Vec3::Zero();
         p.velocity[static_cast<std::size_t>(moving)] = (fixed == 0 ? -v : v) * n;
-        std::vector<std::unique_ptr<ForceTerm>> terms;
-        terms.push_back(contacts({material(e)}));
-        const double m_star = p.mass[static_cast<std::size_t>(moving)];
-        const double t_c = test::hertz_contact_time(m_star, r_a * r_b / (r_a + r_b), Y_star, v);
-        Simulation sim(p, std::move(terms), t_c / 2000.0, 0.0);
-        auto overlap = [&] { return r_a + r_b - (p.position[1] - p.position[0]).norm(); };
-        auto approach = [&] { return -(p.velocity[1] - p.velocity[0]).dot(n); };
-        const auto m = test::run_impact(sim, overlap, approach, 10.0 * t_c);
+        const auto [m, t_c] = impact(p, n, v, e, p.mass[static_cast<std::size_t>(moving)]);
         REQUIRE(m.complete);
         CHECK(m.restitution == Approx(e).epsilon(0.01));
         CHECK(p.position[static_cast<std::size_t>(fixed)] ==
