@@ -50,17 +50,23 @@ WallMesh plane_patches(const std::vector<PlaneWall>& walls, const Box& box) {
         mesh.triangles.push_back({base, base + 2, base + 3});
         mesh.wall_id.push_back(static_cast<int>(w));
         mesh.wall_id.push_back(static_cast<int>(w));
+        mesh.vertex_wall.insert(mesh.vertex_wall.end(), 4, static_cast<int>(w));
+        mesh.motion.push_back(walls[w].motion);
     }
     return mesh;
 }
 
 // The mesh walls appended to the plane patches, numbered after the planes (wall_id).
-WallMesh wall_surfaces(const Model& model) {
+WallMesh wall_surfaces(const Scene& scene, const Model& model) {
     WallMesh mesh = plane_patches(model.walls, bounding_box(model.particles));
+    const std::vector<MeshWall> meshes = mesh_walls(scene, model);
     for (std::size_t w = 0; w < model.mesh_walls.size(); ++w) {
         const TriangleMesh& m = model.mesh_walls[w];
         const int base = static_cast<int>(mesh.vertices.size());
         mesh.vertices.insert(mesh.vertices.end(), m.vertices.begin(), m.vertices.end());
+        mesh.vertex_wall.insert(mesh.vertex_wall.end(), m.vertices.size(),
+                                static_cast<int>(model.walls.size() + w));
+        mesh.motion.push_back(meshes[w].motion);
         for (const auto& t : m.triangles) {
             mesh.triangles.push_back({base + t[0], base + t[1], base + t[2]});
             mesh.wall_id.push_back(static_cast<int>(model.walls.size() + w));
@@ -147,7 +153,9 @@ RunStatus run_scene(const RunOptions& opt) {
     std::error_code ec;
     fs::remove_all(dir, ec);
     SeriesWriter writer(dir);
-    if (!model.walls.empty() || !model.mesh_walls.empty()) writer.write_walls(wall_surfaces(model));
+    const WallMesh walls = wall_surfaces(scene, model);
+    // Fixed walls: one walls.vtu at t = 0. Moving walls: a walls file at every output step.
+    if (!walls.triangles.empty() && !walls.moving()) writer.write_walls(walls);
 
     const std::vector<std::string> columns = {"step",
                                               "time",
@@ -194,6 +202,7 @@ RunStatus run_scene(const RunOptions& opt) {
     double output_seconds = 0.0;
     auto output = [&]() {
         const auto t0 = Clock::now();
+        if (walls.moving()) writer.write_walls_step(output_index, sim.time(), walls.at(sim.time()));
         writer.write_step(
             output_index++, sim.time(), sim.particles(), sim.forces(), model.bonds,
             [&]() { return observe_bonds(sim.particles(), model.bonds, model.bending); });

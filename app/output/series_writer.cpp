@@ -37,11 +37,34 @@ void SeriesWriter::write_walls(const WallMesh& walls) {
     if (walls_written_) {
         throw std::logic_error(walls_.path().string() + ": walls are written once per run");
     }
+    if (!walls_.entries().empty()) {
+        throw std::logic_error(walls_.path().string() +
+                               ": a walls series (moving walls) and walls.vtu in one run");
+    }
     const std::string file = "walls.vtu";
     write_walls_vtu(directory_ / file, walls);
     walls_.add(0.0, file);
     walls_.write();
     walls_written_ = true;
+}
+
+void SeriesWriter::write_walls_step(std::size_t index, double time, const WallMesh& walls) {
+    if (walls_written_) {
+        throw std::logic_error(walls_.path().string() +
+                               ": fixed walls (walls.vtu) and a walls series in one run");
+    }
+    if (!std::isfinite(time) ||
+        (!walls_.entries().empty() && !(time > walls_.entries().back().time))) {
+        char buffer[64];
+        std::snprintf(buffer, sizeof buffer, "%.17g", time);
+        throw std::invalid_argument(directory_.string() + ": walls step " + std::to_string(index) +
+                                    " at time " + buffer +
+                                    " must be finite and later than the previous step");
+    }
+    const std::string file = numbered_file("walls", index);
+    write_walls_vtu(directory_ / file, walls);
+    walls_.add(time, file);
+    walls_.write();
 }
 
 void SeriesWriter::write_step(std::size_t index, double time, const Particles& particles,

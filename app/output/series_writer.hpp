@@ -32,6 +32,11 @@ class SeriesWriter {
     /// std::logic_error on a second call; std::runtime_error naming the file if writing fails.
     void write_walls(const WallMesh& walls);
 
+    /// Moving walls: writes walls_NNNNNN.vtu (the walls at `time` [s]) and rewrites walls.pvd
+    /// with it appended. Not together with write_walls; throws as write_step for a time that
+    /// is not later than the previous one.
+    void write_walls_step(std::size_t index, double time, const WallMesh& walls);
+
     /// Writes particles_NNNNNN.vtu and bonds_NNNNNN.vtu (`index` zero-padded to 6 digits; more
     /// digits past 999999), then rewrites particles.pvd and bonds.pvd with this step at `time`
     /// [s] appended. Throws std::invalid_argument, before writing anything, if `time` is not

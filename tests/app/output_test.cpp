@@ -556,6 +556,34 @@ TEST_CASE("series writer: numbered steps, walls and collections that list only c
     CHECK(read_vtu(dir / "walls.vtu")->GetNumberOfCells() == 2);
 }
 
+TEST_CASE("SeriesWriter: moving walls are a series, each file where the motion put the walls") {
+    const fs::path dir = fresh_dir("walls_series");
+    WallMesh walls = two_walls();
+    walls.vertex_wall = {0, 0, 0, 1};
+    // Wall 0 fixed; wall 1 translates at (0, 0, -0.5) m/s and spins at 2 rad/s about z through
+    // its vertex's start, so that vertex only translates.
+    walls.motion = {WallMotion{},
+                    WallMotion{Vec3(0.0, 0.0, -0.5), Vec3(0.0, 0.0, 2.0), walls.vertices[3]}};
+    REQUIRE(walls.moving());
+    SeriesWriter series(dir);
+    const std::vector<double> times = {0.0, 0.25, 1.0};
+    for (std::size_t k = 0; k < times.size(); ++k)
+        series.write_walls_step(k, times[k], walls.at(times[k]));
+    CHECK_THROWS_AS(series.write_walls_step(3, 1.0, walls.at(1.0)), std::invalid_argument);
+    CHECK_THROWS_AS(series.write_walls(walls), std::logic_error);
+    CHECK(!fs::exists(dir / "walls.vtu"));
+    CHECK(no_tmp_files(dir));
+    const std::vector<PvdEntry> pvd = parse_pvd(dir / "walls.pvd");
+    REQUIRE(pvd.size() == times.size());
+    for (std::size_t k = 0; k < times.size(); ++k) {
+        INFO("step " << k);
+        CHECK(pvd[k].time == times[k]);
+        std::vector<Vec3> expected = walls.vertices;
+        expected[3] += times[k] * Vec3(0.0, 0.0, -0.5);  // on the rotation axis: no turn
+        check_points(read_vtu(dir / pvd[k].file), expected);
+    }
+}
+
 TEST_CASE("write_json: pretty-printed with 2 spaces, written atomically, round-trips") {
     const fs::path dir = fresh_dir("json");
     const nlohmann::json value = {

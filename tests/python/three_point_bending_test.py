@@ -3,15 +3,21 @@
 a plunger (a moving rectangle wall) presses a fiber on two frictionless supports. The plunger's
 force against the mid-span deflection (its travel since it touched, less the Hertz indentations)
 has the slope of the beam formula, 48 EI / L^3 with EI = Y* I (docs/bond_model.md), within 1 %;
-each support carries half the load; the work the plunger did is in the energy balance."""
+each support carries half the load; the work the plunger did is in the energy balance. The
+moving plunger is written as a walls series: at every output time its corners are where its
+prescribed velocity has carried them, the supports stay put."""
 
 import math
+import xml.etree.ElementTree as ET
 from pathlib import Path
+
+import meshio
 
 from fiberdem_test import check, main, read_csv, run, scratch
 
 Y, NU, R, E_C = 1.0e10, 0.3, 0.5e-3, 1.0e10   # as in the example's scene.toml
 L, U, GAP = 0.04, 0.01, 0.05e-3
+PLUNGER_Z0 = 1.05e-3  # m, the plunger's height at t = 0 (scene.toml)
 SLOPE_TOLERANCE = 0.01  # measured +0.15 %: the discrete chain and the damping's drag
 
 
@@ -57,6 +63,27 @@ def test(exe, source):
               f"energy balance drift {drift} J against the work {last['wall_work']} J")
         print(f"[measured] supports {last['wall_0_force_z']:.5g}, {last['wall_1_force_z']:.5g} N "
               f"for P = {P:.5g} N; energy balance {drift / last['wall_work']:.2e} of the work")
+
+        # The walls series: one walls file per particles file, at the same times; the plunger
+        # (wall 2) at z0 - U t, the supports at z = 0.
+        def pvd(name):
+            return [(float(d.get("timestep")), d.get("file"))
+                    for d in ET.parse(out / name).getroot().iter("DataSet")]
+        walls, particles = pvd("walls.pvd"), pvd("particles.pvd")
+        check(not (out / "walls.vtu").exists(), "walls.vtu written although a wall moves")
+        check([t for t, _ in walls] == [t for t, _ in particles],
+              f"walls.pvd times {len(walls)} entries, particles.pvd {len(particles)}")
+        worst = 0.0
+        for t, f in walls:
+            mesh = meshio.read(out / f)
+            wall_id = mesh.cell_data["wall_id"][0]
+            tri = mesh.cells[0].data
+            for w, z in ((0, 0.0), (1, 0.0), (2, PLUNGER_Z0 - U * t)):
+                zs = mesh.points[tri[wall_id == w].ravel(), 2]
+                worst = max(worst, float(abs(zs - z).max()))
+        check(worst <= 1e-15, f"a wall vertex is {worst} m off its prescribed height")
+        print(f"[measured] walls series: {len(walls)} files, vertices on their prescribed path "
+              f"to {worst:.1e} m")
 
 
 if __name__ == "__main__":
