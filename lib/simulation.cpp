@@ -32,6 +32,23 @@ Simulation::Simulation(Particles& p, std::vector<std::unique_ptr<ForceTerm>> ter
     initial_total_ = energy_.total();
     initial_internal_ = energy_.kinetic + energy_.elastic;
     initial_external_ = energy_.external;
+
+    // Without walls, clamps or drag the internal energy (kinetic in the centre-of-mass frame +
+    // elastic + dissipated) is conserved: a long fall cannot hide energy an unstable step made.
+    bool neutral = p_.size() >= 2;
+    for (const auto& term : terms_) neutral = neutral && term->centre_of_mass_neutral();
+    for (std::size_t i = 0; i < p_.size() && neutral; ++i) neutral = !p_.fixed[i];
+    if (neutral) {
+        for (const double m : p_.mass) total_mass_ = total_mass_ + m;
+        momentum_ = fiberdem::momentum(p_).linear;
+        initial_internal_cm_ = internal_energy_cm();
+    }
+    centre_of_mass_check_ = neutral && total_mass_ > 0.0;
+}
+
+double Simulation::internal_energy_cm() const {
+    return energy_.kinetic - 0.5 * momentum_.squaredNorm() / total_mass_ + energy_.elastic +
+           energy_.dissipated;
 }
 
 namespace {
@@ -73,7 +90,9 @@ void Simulation::step() {
     const auto t1 = profiling_ ? Clock::now() : Clock::time_point{};
     const TermEnergy e = evaluate_forces(dt_);
     const auto t2 = profiling_ ? Clock::now() : Clock::time_point{};
-    energy_.kinetic = integrator_.kick(p_, ft_, dt_);
+    const VelocityVerlet::Motion motion = integrator_.kick(p_, ft_, dt_);
+    energy_.kinetic = motion.kinetic;
+    momentum_ = motion.momentum;
     const auto t3 = profiling_ ? Clock::now() : Clock::time_point{};
     energy_.elastic = e.potential;
     energy_.external = e.external;
@@ -106,6 +125,21 @@ void Simulation::check() {
         m << "energy grew by " << created << " J with no work input (budget " << budget
           << " J): the integration is unstable";
         divergence_ = m.str();
+        return;
+    }
+    if (centre_of_mass_check_) {
+        // The frame change cancels the kinetic energy of the fall: its round-off, ~1e-16 of
+        // the kinetic energy per sphere, must not count (1e-9 leaves a wide margin).
+        const double grown = internal_energy_cm() - initial_internal_cm_;
+        if (grown > initial_internal_cm_ + energy_floor_ + 1e-9 * energy_.kinetic) {
+            std::ostringstream m;
+            m.precision(4);
+            m << "the internal energy (kinetic in the centre-of-mass frame + elastic + "
+                 "dissipated) grew by "
+              << grown << " J, more than it was (" << initial_internal_cm_
+              << " J): the integration is unstable";
+            divergence_ = m.str();
+        }
     }
 }
 

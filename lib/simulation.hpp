@@ -86,6 +86,12 @@ class Simulation {
     double max_external_work_ = 0.0;  // largest drop of the external potential so far
     double initial_external_ = 0.0;
     std::optional<std::string> divergence_;
+    // The centre-of-mass-frame check (scenes whose every term is centre_of_mass_neutral).
+    double internal_energy_cm() const;
+    bool centre_of_mass_check_ = false;
+    double total_mass_ = 0.0;           // [kg]
+    Vec3 momentum_ = Vec3::Zero();      // of the current state [kg m/s]
+    double initial_internal_cm_ = 0.0;  // [J]
     bool profiling_ = false;
     Profile profile_;
 };

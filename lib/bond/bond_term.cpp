@@ -100,6 +100,7 @@ class CohesionFiberBondTerm final : public ForceTerm {
         : bonds_(bonds), schedule_(BondSchedule::of(bonds)), partial_(schedule_.chunks) {}
 
     std::string name() const override { return "cohesion fiber bonds"; }
+    bool centre_of_mass_neutral() const override { return true; }
 
     std::string describe() const override {
         std::ostringstream s;

@@ -36,6 +36,7 @@ class SphereContactTerm final : public ForceTerm {
     std::string describe() const override;
     TermEnergy compute(const Particles& p, ForceTorque& ft, const StepContext& ctx) override;
     std::vector<TimeStepLimit> time_step_limits(const Particles& p) const override;
+    bool centre_of_mass_neutral() const override { return true; }
 
     /// Pairs in contact (overlap > 0) at the last evaluation.
     std::size_t contact_count() const { return contacts_; }

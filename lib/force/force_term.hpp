@@ -63,6 +63,11 @@ class ForceTerm {
     virtual TermEnergy compute(const Particles& p, ForceTorque& ft, const StepContext& ctx) = 0;
     /// Stability limits of the term's fastest modes for the current state.
     virtual std::vector<TimeStepLimit> time_step_limits(const Particles& p) const = 0;
+    /// True when the term does no work on the motion relative to the centre of mass, and its
+    /// dissipation depends on relative velocities only: forces between the spheres (bonds,
+    /// contacts) or a uniform field (gravity). A scene of only such terms conserves its
+    /// internal energy, which the divergence check then watches (Simulation).
+    virtual bool centre_of_mass_neutral() const { return false; }
 };
 
 }  // namespace fiberdem

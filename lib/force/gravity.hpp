@@ -14,6 +14,8 @@ class GravityTerm final : public ForceTerm {
     std::string describe() const override;
     TermEnergy compute(const Particles& p, ForceTorque& ft, const StepContext& ctx) override;
     std::vector<TimeStepLimit> time_step_limits(const Particles&) const override { return {}; }
+    /// Uniform: sum_i m_i g . (v_i - v_cm) = 0.
+    bool centre_of_mass_neutral() const override { return true; }
 
   private:
     Vec3 g_;

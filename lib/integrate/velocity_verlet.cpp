@@ -55,12 +55,13 @@ FIBERDEM_HOT_LOOP void kick_drift_range(Particles& p, ForceTorque& ft, double dt
     }
 }
 
-FIBERDEM_HOT_LOOP double kick_range(Particles& p, const ForceTorque& ft, double dt,
-                                    const double* inv_mass, const double* inv_inertia,
-                                    const Vec3* v_half, const Vec3* omega_half, std::size_t begin,
-                                    std::size_t end) {
+FIBERDEM_HOT_LOOP VelocityVerlet::Motion kick_range(Particles& p, const ForceTorque& ft, double dt,
+                                                    const double* inv_mass,
+                                                    const double* inv_inertia, const Vec3* v_half,
+                                                    const Vec3* omega_half, std::size_t begin,
+                                                    std::size_t end) {
     const double h = 0.5 * dt;
-    double e_kin = 0.0;
+    VelocityVerlet::Motion m;
     for (std::size_t i = begin; i < end; ++i) {
         if (p.fixed[i]) {
             p.velocity[i] = p.angular_velocity[i] = Vec3::Zero();
@@ -68,10 +69,11 @@ FIBERDEM_HOT_LOOP double kick_range(Particles& p, const ForceTorque& ft, double 
         }
         p.velocity[i] = v_half[i] + (h * inv_mass[i]) * ft.force[i];
         p.angular_velocity[i] = omega_half[i] + (h * inv_inertia[i]) * ft.torque[i];
-        e_kin += 0.5 * (p.mass[i] * p.velocity[i].squaredNorm() +
-                        p.inertia[i] * p.angular_velocity[i].squaredNorm());
+        m.kinetic += 0.5 * (p.mass[i] * p.velocity[i].squaredNorm() +
+                            p.inertia[i] * p.angular_velocity[i].squaredNorm());
+        m.momentum += p.mass[i] * p.velocity[i];
     }
-    return e_kin;
+    return m;
 }
 
 }  // namespace
@@ -86,8 +88,8 @@ void VelocityVerlet::kick_drift(Particles& p, ForceTorque& ft, double dt) {
     });
 }
 
-double VelocityVerlet::kick(Particles& p, const ForceTorque& ft, double dt) {
-    return parallel_reduce<double>(p.size(), [&](std::size_t begin, std::size_t end) {
+VelocityVerlet::Motion VelocityVerlet::kick(Particles& p, const ForceTorque& ft, double dt) {
+    return parallel_reduce<Motion>(p.size(), [&](std::size_t begin, std::size_t end) {
         return kick_range(p, ft, dt, inv_mass_.data(), inv_inertia_.data(), v_half_.data(),
                           omega_half_.data(), begin, end);
     });

@@ -14,9 +14,20 @@ class VelocityVerlet {
     /// p.velocity and p.angular_velocity for the force evaluation, and ft zeroed for it.
     void kick_drift(Particles& p, ForceTorque& ft, double dt);
 
-    /// Second half kick with the new forces. Returns the kinetic energy (translation + rotation)
-    /// of the new state [J].
-    double kick(Particles& p, const ForceTorque& ft, double dt);
+    /// Kinetic energy (translation + rotation) [J] and linear momentum [kg m/s] of a state.
+    struct Motion {
+        double kinetic = 0.0;
+        Vec3 momentum = Vec3::Zero();
+        Motion& operator+=(const Motion& o) {
+            kinetic += o.kinetic;
+            momentum += o.momentum;
+            return *this;
+        }
+    };
+
+    /// Second half kick with the new forces. Returns the kinetic energy and the momentum of the
+    /// free spheres in the new state.
+    Motion kick(Particles& p, const ForceTorque& ft, double dt);
 
   private:
     /// 1/m and 1/I, cached on first use: masses are constant during a run.

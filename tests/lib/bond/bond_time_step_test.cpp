@@ -16,6 +16,7 @@
 
 #include "lib/bond/bond_creation.hpp"
 #include "lib/bond/bond_term.hpp"
+#include "lib/force/gravity.hpp"
 #include "lib/simulation.hpp"
 #include "tests/lib/test_support.hpp"
 
@@ -157,4 +158,61 @@ TEST_CASE("bond time step: below the estimate a run stays bounded, at 3x critica
     REQUIRE(unstable);
     std::cout << "[measured] pair at 3 dt_exact: " << *unstable << "\n";
     CHECK_FALSE(unstable->empty());
+}
+
+namespace {
+
+/// A term that adds nothing but is not centre-of-mass neutral: with it the Simulation can only
+/// use the lab-frame energy check.
+class NothingExternal final : public ForceTerm {
+  public:
+    std::string name() const override { return "nothing"; }
+    std::string describe() const override { return "no force"; }
+    TermEnergy compute(const Particles&, ForceTorque&, const StepContext&) override { return {}; }
+    std::vector<TimeStepLimit> time_step_limits(const Particles&) const override { return {}; }
+};
+
+}  // namespace
+
+TEST_CASE("divergence check: an unstable pair falling fast is caught as early as one at rest",
+          "[bond][divergence]") {
+    // Uniform gravity and a common velocity change nothing in the motion relative to the centre
+    // of mass, so the check, which watches the internal energy, fires at the same step. The
+    // lab-frame check alone has the fall's kinetic energy in its budget: measured, it never
+    // fired (the bond broke at maxDistanceBond and the pair flew apart).
+    Random rng(7);
+    Pair a = undamped_pair(rng);
+    // 1 % above the exact limit: the unstable mode's amplitude grows about 1.3x per step.
+    const double dt = 1.01 * 2.0 / exact_omega_max(a);
+    // A transverse kick (shear and rotation, not the fastest mode) and a round-off-sized spin.
+    const std::vector<Vec3> v{Vec3(0.0, -0.01, 0.0), Vec3(0.0, 0.01, 0.0)};
+    const std::vector<Vec3> omega{rng.vector(1e-9), rng.vector(1e-9)};
+    auto steps_to_divergence = [&](const Vec3& v_common, const Vec3& g, bool lab_only) {
+        Pair b = a;
+        for (std::size_t i = 0; i < 2; ++i) {
+            b.p.velocity[i] = v[i] + v_common;
+            b.p.angular_velocity[i] = omega[i];
+        }
+        std::vector<std::unique_ptr<ForceTerm>> terms;
+        terms.push_back(make_bond_term(b.bonds, true, false));
+        terms.push_back(std::make_unique<GravityTerm>(g));
+        if (lab_only) terms.push_back(std::make_unique<NothingExternal>());
+        Simulation sim(b.p, std::move(terms), dt, 0.0);
+        int n = 0;
+        while (!sim.divergence() && n < 100000) {
+            sim.step();
+            ++n;
+        }
+        return n;
+    };
+    const Vec3 fall(3.0, -1.0, -30.0);  // [m/s]
+    const Vec3 g(0.0, 0.0, -9.81);
+    const int at_rest = steps_to_divergence(Vec3::Zero(), Vec3::Zero(), false);
+    const int falling = steps_to_divergence(fall, g, false);
+    const int falling_lab = steps_to_divergence(fall, g, true);
+    std::cout << "[measured] divergence caught at step " << at_rest << " at rest, " << falling
+              << " falling at 30 m/s, " << falling_lab << " by the lab-frame check alone\n";
+    CHECK(at_rest < 100);
+    CHECK(std::abs(falling - at_rest) <= 1);
+    CHECK(falling_lab > 100 * falling);
 }
