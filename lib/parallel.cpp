@@ -10,4 +10,8 @@ int thread_count() { return omp_get_max_threads(); }
 
 int available_cores() { return omp_get_num_procs(); }
 
+int thread_index() { return omp_get_thread_num(); }
+
+int team_size() { return omp_get_num_threads(); }
+
 }  // namespace fiberdem

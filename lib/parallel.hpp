@@ -5,6 +5,7 @@
 // threads (docs/performance.md).
 
 #include <cstddef>
+#include <utility>
 #include <vector>
 
 namespace fiberdem {
@@ -23,6 +24,26 @@ int available_cores();
 /// Starting the threads for a loop costs about 4 us here (a barrier 1.5 us): loops that take
 /// less than some tens of microseconds run on one thread. grain: the fewest items worth it.
 inline constexpr std::size_t default_grain = 2 * parallel_block;
+
+/// Index of the calling thread in its team (0 outside a parallel region), and the team's size.
+int thread_index();
+int team_size();
+
+/// The spheres [first, last) of thread t of a team of `team`: whole blocks of parallel_block,
+/// contiguous, shared out as the static schedule of parallel_blocks does (the first n_blocks %
+/// team threads take one block more), so that a loop using it finds its spheres in its core's
+/// cache.
+inline std::pair<std::size_t, std::size_t> team_range(std::size_t n, std::size_t t,
+                                                      std::size_t team) {
+    const std::size_t blocks = (n + parallel_block - 1) / parallel_block;
+    const std::size_t q = blocks / team, r = blocks % team;
+    const std::size_t first = t * q + (t < r ? t : r);
+    const std::size_t count = q + (t < r ? 1 : 0);
+    const auto at = [n](std::size_t block) {
+        return block * parallel_block < n ? block * parallel_block : n;
+    };
+    return {at(first), at(first + count)};
+}
 
 /// Runs body(begin, end) over [0, n) in blocks of parallel_block, blocks spread over the threads
 /// when n >= grain.

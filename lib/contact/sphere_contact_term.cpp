@@ -46,33 +46,6 @@ void SphereContactTerm::rebuild(const Particles& p) {
     old_history_ = {};
     list_.release_previous();
     broken_at_build_ = bonds_ != nullptr ? bonds_->broken : 0;
-    // The second pass's tables (53 bytes per pair) are made when a step runs on several threads.
-    partner_start_ = {};
-    partner_slot_ = {};
-    partner_force_ = {};
-    partner_torque_ = {};
-    touching_ = {};
-    transposed_ = false;
-}
-
-void SphereContactTerm::transpose(std::size_t n) {
-    // For every sphere j, the pair slots where it is the partner, in descending row order (a
-    // counting sort), for the second pass of compute().
-    const auto& row_start = list_.row_start();
-    const auto& partner = list_.partner();
-    partner_start_.assign(n + 1, 0);
-    for (const std::int32_t j : partner) ++partner_start_[static_cast<std::size_t>(j) + 1];
-    for (std::size_t k = 0; k < n; ++k) partner_start_[k + 1] += partner_start_[k];
-    partner_slot_.resize(partner.size());
-    std::vector<std::int32_t> fill(partner_start_.begin(), partner_start_.end() - 1);
-    for (std::size_t i = n; i-- > 0;)
-        for (std::int32_t k = row_start[i]; k < row_start[i + 1]; ++k)
-            partner_slot_[static_cast<std::size_t>(fill[static_cast<std::size_t>(partner[k])]++)] =
-                k;
-    partner_force_.resize(partner.size());
-    partner_torque_.resize(partner.size());
-    touching_.assign(partner.size(), 0);
-    transposed_ = true;
 }
 
 namespace {
@@ -83,22 +56,19 @@ struct ContactRows {
     const std::int32_t* partner;
     const HertzMindlinPairTable* pairs;
     Vec3* history;
-    Vec3* partner_force;   ///< force on the partner j of each slot (Scatter = false)
-    Vec3* partner_torque;  ///< torque on j
-    std::uint8_t* touching;
 };
 
 /// Rows [begin, end), last row first: every listed pair (i, j > i) of these rows. i's force and
-/// torque go into ft once its row is done. Scatter (one thread): j's go straight into ft as well;
-/// otherwise (several threads) they are left in the pair's slot for the second pass.
+/// torque go into ft once its row is done; j's go straight into ft when j < own_end (j belongs
+/// to this thread), else onto `deferred` (in the order made: descending i).
 ///
-/// Either way sphere j receives, after the bonds and gravity: its own row's sum, then one term
-/// per pair (i < j, j) in descending i, in the same order and with the same values, so that the
-/// two ways give bitwise the same forces; the energy is summed in the same row order too.
-template <bool Scatter>
-FIBERDEM_HOT_LOOP SphereContactTerm::Partial contact_rows(const Particles& p, ForceTorque& ft,
-                                                          const ContactRows& c, double dt,
-                                                          std::size_t begin, std::size_t end) {
+/// Sphere j thus receives, after the bonds and gravity: its own row's sum, then one term per
+/// pair (i < j, j) in descending i, whatever the split into threads (compute() adds the
+/// deferred terms after the direct ones, in descending i too): the same additions in the same
+/// order, so that every thread count gives the same bits. The energy is summed in row order.
+FIBERDEM_HOT_LOOP SphereContactTerm::Partial contact_rows(
+    const Particles& p, ForceTorque& ft, const ContactRows& c, double dt, std::size_t begin,
+    std::size_t end, std::size_t own_end, std::vector<SphereContactTerm::Deferred>& deferred) {
     SphereContactTerm::Partial part;
     for (std::size_t i = end; i-- > begin;) {
         const Vec3 x_i = p.position[i];
@@ -112,7 +82,6 @@ FIBERDEM_HOT_LOOP SphereContactTerm::Partial contact_rows(const Particles& p, Fo
             const double dist2 = d.squaredNorm();
             if (dist2 >= r_sum * r_sum) {
                 c.history[k] = Vec3::Zero();  // the contact opened: its history is gone
-                if constexpr (!Scatter) c.touching[k] = 0;
                 continue;
             }
             const double dist = std::sqrt(dist2);
@@ -141,13 +110,13 @@ FIBERDEM_HOT_LOOP SphereContactTerm::Partial contact_rows(const Particles& p, Fo
                 hertz_mindlin(coeff, ContactKinematics{delta, n_ji, v_rel}, c.history[k], dt);
             force_i += r.force_on_a;
             torque_i += arm_i.cross(r.force_on_a);
-            if constexpr (Scatter) {
-                ft.force[static_cast<std::size_t>(j)] -= r.force_on_a;
-                ft.torque[static_cast<std::size_t>(j)] += r.force_on_a.cross(arm_j);
+            const Vec3 torque_j = r.force_on_a.cross(arm_j);
+            const auto jj = static_cast<std::size_t>(j);
+            if (jj < own_end) [[likely]] {
+                ft.force[jj] -= r.force_on_a;
+                ft.torque[jj] += torque_j;
             } else {
-                c.partner_force[k] = -r.force_on_a;
-                c.partner_torque[k] = r.force_on_a.cross(arm_j);
-                c.touching[k] = 1;
+                deferred.push_back({j, -r.force_on_a, torque_j});
             }
             part.energy.potential += r.energy;
             part.energy.dissipation += r.dissipation;
@@ -178,45 +147,43 @@ TermEnergy SphereContactTerm::compute(const Particles& p, ForceTorque& ft, const
     constexpr std::size_t rows_per_block = 128;
     const std::size_t blocks = (n + rows_per_block - 1) / rows_per_block;
     partial_.assign(blocks, SphereContactTerm::Partial{});
-    const bool threads = n >= default_grain && thread_count() > 1;
-    if (threads && !transposed_) transpose(n);
     const ContactRows rows{list_.row_start().data(), list_.partner().data(), &pairs_,
-                           history_.data(),          partner_force_.data(),  partner_torque_.data(),
-                           touching_.data()};
-    auto block_rows = [&](std::size_t b) {
-        const std::size_t begin = b * rows_per_block;
-        return std::pair{begin, std::min(n, begin + rows_per_block)};
-    };
-    if (!threads) {
-        // One thread: the partners' forces go straight into the spheres, no second pass.
-        for (std::size_t b = blocks; b-- > 0;) {
-            const auto [begin, end] = block_rows(b);
-            partial_[b] = contact_rows<true>(p, ft, rows, ctx.dt, begin, end);
+                           history_.data()};
+    // Thread t takes the rows of one contiguous range of spheres, the same range the other
+    // loops give it (lib/parallel.hpp: blocks of parallel_block, shared out as by a static
+    // schedule), so that its spheres stay in its core's cache. Pairs reaching into a later
+    // range leave the partner's force for its owner, who adds it after the barrier.
+    const int threads = n >= default_grain ? thread_count() : 1;
+    deferred_.resize(static_cast<std::size_t>(threads));
+    auto run_range = [&](std::size_t t, std::size_t team) {
+        const auto [first, last] = team_range(n, t, team);
+        std::vector<Deferred>& out = deferred_[t];
+        out.clear();
+        for (std::size_t b = (last + rows_per_block - 1) / rows_per_block;
+             b-- > first / rows_per_block;) {
+            const std::size_t begin = b * rows_per_block;
+            partial_[b] = contact_rows(p, ft, rows, ctx.dt, begin,
+                                       std::min(last, begin + rows_per_block), last, out);
         }
+        return std::pair{first, last};
+    };
+    if (threads == 1) {
+        run_range(0, 1);
     } else {
-        // Pass 1 over the rows, pass 2 over the spheres, in one team of threads. (Rows shared
-        // out by their listed pairs, or taken dynamically, measured no faster: the contacts term
-        // is bound by reading the partners' state, not by uneven work.)
-#pragma omp parallel
+#pragma omp parallel num_threads(threads)
         {
-#pragma omp for schedule(static)
-            for (std::ptrdiff_t b = 0; b < static_cast<std::ptrdiff_t>(blocks); ++b) {
-                const auto [begin, end] = block_rows(static_cast<std::size_t>(b));
-                partial_[static_cast<std::size_t>(b)] =
-                    contact_rows<false>(p, ft, rows, ctx.dt, begin, end);
-            }
-            // Every sphere adds what its pairs as partner left, in descending row order.
-#pragma omp for schedule(static)
-            for (std::ptrdiff_t jj = 0; jj < static_cast<std::ptrdiff_t>(n); ++jj) {
-                const auto j = static_cast<std::size_t>(jj);
-                for (std::int32_t s = partner_start_[j]; s < partner_start_[j + 1]; ++s) {
-                    const auto k =
-                        static_cast<std::size_t>(partner_slot_[static_cast<std::size_t>(s)]);
-                    if (!touching_[k]) continue;
-                    ft.force[j] += partner_force_[k];
-                    ft.torque[j] += partner_torque_[k];
+            const auto team = static_cast<std::size_t>(team_size());
+            const auto t = static_cast<std::size_t>(thread_index());
+            const auto [first, last] = run_range(t, team);
+#pragma omp barrier
+            // The terms left for this range, in descending i: the latest range first.
+            for (std::size_t u = t; u-- > 0;)
+                for (const Deferred& d : deferred_[u]) {
+                    const auto j = static_cast<std::size_t>(d.sphere);
+                    if (j < first || j >= last) continue;
+                    ft.force[j] += d.force;
+                    ft.torque[j] += d.torque;
                 }
-            }
         }
     }
     SphereContactTerm::Partial sum;

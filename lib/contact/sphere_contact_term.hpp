@@ -19,11 +19,10 @@ namespace fiberdem {
 /// per listed pair, carried over to the new list at every rebuild (pairs that stay listed keep
 /// it), rotated onto the current tangent plane at every step and dropped when the contact opens.
 /// Cost per listed pair: one squared distance; per contact one hertz_mindlin (about 100 flops),
-/// 2 gathers and 2 scatters. No allocation per step. On one thread the partner's forces go
-/// straight into the spheres. On several (lib/parallel.hpp), a row's own sphere takes its forces
-/// at once, the partner's wait in the pair's slot and are added in a second pass over the
-/// spheres, so that no two threads write one sphere; both ways add every sum in the same order,
-/// so that a run gives bitwise the same result on any number of threads.
+/// 2 gathers and 2 scatters. No allocation per step once the contacts stop growing. Each thread
+/// (lib/parallel.hpp) takes the rows of its own range of spheres and adds both spheres' forces
+/// at once; a partner in a later range gets its force after a barrier, from its owner, so that
+/// no two threads write one sphere and every sum has the same order on any number of threads.
 class SphereContactTerm final : public ForceTerm {
   public:
     /// materials[k]: contact material of material index k. bonds: the bonds whose intact pairs
@@ -48,6 +47,13 @@ class SphereContactTerm final : public ForceTerm {
     /// Tangential history of listed pair k (as in neighbor_list().partner()) [m].
     const std::vector<Vec3>& history() const { return history_; }
 
+    /// A pair's force and torque on a partner in a later thread's range, added by that thread.
+    struct Deferred {
+        std::int32_t sphere;
+        Vec3 force;   ///< [N]
+        Vec3 torque;  ///< [N m]
+    };
+
     /// What one block of rows adds up.
     struct Partial {
         TermEnergy energy;
@@ -58,8 +64,6 @@ class SphereContactTerm final : public ForceTerm {
 
   private:
     void rebuild(const Particles& p);
-    /// The second pass's tables for the current list.
-    void transpose(std::size_t n);
 
     std::vector<ContactMaterial> materials_;
     HertzMindlinPairTable pairs_;
@@ -68,13 +72,7 @@ class SphereContactTerm final : public ForceTerm {
     NeighborList list_;
     std::size_t broken_at_build_ = 0;
     std::vector<Vec3> history_, old_history_;
-    // Second pass (several threads only): for sphere j, the slots k where it is the partner are
-    // partner_slot_[partner_start_[j] .. partner_start_[j+1]), in descending row order; slot k
-    // holds the force and torque on the partner of listed pair k, valid when touching_[k].
-    std::vector<std::int32_t> partner_start_, partner_slot_;
-    std::vector<Vec3> partner_force_, partner_torque_;
-    std::vector<std::uint8_t> touching_;
-    bool transposed_ = false;  ///< the tables above are those of the current list
+    std::vector<std::vector<Deferred>> deferred_;  ///< per thread: forces for later ranges
     double rebuild_seconds_ = 0.0;
     std::vector<Partial> partial_;  ///< per block of rows, added in block order
     std::size_t contacts_ = 0;
