@@ -11,5 +11,10 @@ int main(int argc, char** argv) {
     // faster; the peak resident memory does not grow, the freed memory is reused.
     mallopt(M_TRIM_THRESHOLD, 64 << 20);
 #endif
+#ifdef M_ARENA_MAX
+    // The time loop allocates rarely (neighbour rebuilds, outputs): one heap for all threads
+    // lets a thread reuse what another freed, rather than each keeping an arena of its own.
+    mallopt(M_ARENA_MAX, 1);
+#endif
     return fiberdem::app::main_cli(argc, argv);
 }
