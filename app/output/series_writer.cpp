@@ -19,6 +19,20 @@ std::string numbered_file(const char* stem, std::size_t index) {
     return buffer;
 }
 
+/// Throws std::invalid_argument, naming the directory and the step, unless `time` is finite and
+/// later than the last entry of `collection`.
+void check_later(const std::filesystem::path& directory, const PvdCollection& collection,
+                 const char* what, std::size_t index, double time) {
+    if (std::isfinite(time) &&
+        (collection.entries().empty() || time > collection.entries().back().time))
+        return;
+    char buffer[64];
+    std::snprintf(buffer, sizeof buffer, "%.17g", time);
+    throw std::invalid_argument(directory.string() + ": " + what + std::to_string(index) +
+                                " at time " + buffer +
+                                " must be finite and later than the previous step");
+}
+
 }  // namespace
 
 void write_json(const std::filesystem::path& path, const nlohmann::json& value) {
@@ -53,14 +67,7 @@ void SeriesWriter::write_walls_step(std::size_t index, double time, const WallMe
         throw std::logic_error(walls_.path().string() +
                                ": fixed walls (walls.vtu) and a walls series in one run");
     }
-    if (!std::isfinite(time) ||
-        (!walls_.entries().empty() && !(time > walls_.entries().back().time))) {
-        char buffer[64];
-        std::snprintf(buffer, sizeof buffer, "%.17g", time);
-        throw std::invalid_argument(directory_.string() + ": walls step " + std::to_string(index) +
-                                    " at time " + buffer +
-                                    " must be finite and later than the previous step");
-    }
+    check_later(directory_, walls_, "walls step ", index, time);
     const std::string file = numbered_file("walls", index);
     write_walls_vtu(directory_ / file, walls);
     walls_.add(time, file);
@@ -77,14 +84,7 @@ void SeriesWriter::write_step(std::size_t index, double time, const Particles& p
                               const ForceTorque& ft, const Bonds& bonds,
                               const std::function<BondObservables()>& observe) {
     // Check the time first, so a rejected step leaves no file behind.
-    if (!std::isfinite(time) ||
-        (!particles_.entries().empty() && !(time > particles_.entries().back().time))) {
-        char buffer[64];
-        std::snprintf(buffer, sizeof buffer, "%.17g", time);
-        throw std::invalid_argument(directory_.string() + ": step " + std::to_string(index) +
-                                    " at time " + buffer +
-                                    " must be finite and later than the previous step");
-    }
+    check_later(directory_, particles_, "step ", index, time);
 
     // Data files first, then the collections that point to them.
     const std::string particles_file = numbered_file("particles", index);
