@@ -222,11 +222,8 @@ VerifyCase cantilever_frequency_case(bool quick) {
         "|omega_measured / omega_1 - 1|, omega from 4 periods of up-crossings of the "
         "modal coordinate";
     c.dt_critical = critical_step(probe.p, probe_terms);
-    c.fractions = halving_ladder(0.5, quick ? 3 : 4);
-    const double dt_fine = c.fractions.back() * c.dt_critical;
-    c.tolerance = sqr(omega_1 * dt_fine) / 12.0;
+    second_order_ladder(c, halving_ladder(0.5, quick ? 3 : 4), omega_1, 1.0 / 12.0);
     c.tolerance_note = "(omega_1 dt)^2/12: twice Verlet's frequency error (omega dt)^2/24";
-    c.convergence = Convergence::second_order;
     c.note = "omega_1 = " + fmt_g(omega_1, 8) +
              " rad/s, omega_max/omega_1 = " + fmt_g(modes.omega().maxCoeff() / omega_1, 4);
 

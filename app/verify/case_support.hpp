@@ -7,6 +7,7 @@
 #include <limits>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "app/verify/verify_case.hpp"
@@ -19,6 +20,28 @@ inline std::vector<double> halving_ladder(double first, int rungs) {
     std::vector<double> f;
     for (int k = 0; k < rungs; ++k) f.push_back(std::ldexp(first, -k));
     return f;
+}
+
+/// A second-order case on the ladder `fractions` of c.dt_critical (set first): the tolerance is
+/// scale (omega dt)^2 at the finest rung, Verlet's phase or energy error of a mode of frequency
+/// omega [rad/s] times the case's own factor.
+inline void second_order_ladder(VerifyCase& c, std::vector<double> fractions, double omega,
+                                double scale) {
+    c.fractions = std::move(fractions);
+    const double dt_fine = c.fractions.back() * c.dt_critical;
+    c.tolerance = scale * (omega * dt_fine) * (omega * dt_fine);
+    c.convergence = Convergence::second_order;
+}
+
+/// Where every rung samples: at the coarsest rung's step dt_sample, `samples` times to cover
+/// `duration` [s].
+struct Sampling {
+    double dt_sample;
+    long samples;
+};
+inline Sampling sampling_over(const VerifyCase& c, double duration) {
+    const double dt_sample = c.fractions.front() * c.dt_critical;
+    return {dt_sample, static_cast<long>(std::ceil(duration / dt_sample))};
 }
 
 /// Runs `samples` blocks of dt_sample / dt steps and returns the largest value of

@@ -34,18 +34,14 @@ VerifyCase axial_chain_case(bool quick) {
         "cos(omega_k t)";
     c.measure = "max over spheres and samples |u_n - u_exact| / (2a), over one period of mode 1";
     c.dt_critical = critical_step(probe.p, bond_terms(probe));
-    c.fractions = halving_ladder(0.5, quick ? 4 : 7);
-    const double dt_fine = c.fractions.back() * c.dt_critical;
-    c.tolerance = sqr(omega_last * dt_fine);
+    second_order_ladder(c, halving_ladder(0.5, quick ? 4 : 7), omega_last, 1.0);
     c.tolerance_note =
         "(omega_7 dt)^2: mode 7's phase error over 5.1 of its periods is "
         "0.67 (omega_7 dt)^2 of the normalised amplitude";
-    c.convergence = Convergence::second_order;
     c.note =
         "omega_1 = " + fmt_g(omega_1, 6) + " rad/s, omega_7 = " + fmt_g(omega_last, 6) + " rad/s";
 
-    const double dt_sample = c.fractions.front() * c.dt_critical;
-    const long samples = static_cast<long>(std::ceil(2.0 * pi / omega_1 / dt_sample));
+    const auto [dt_sample, samples] = sampling_over(c, 2.0 * pi / omega_1);
     c.run = [=](double dt) {
         BondedSystem s = make();
         for (std::size_t n = 0; n < N; ++n)

@@ -85,20 +85,18 @@ VerifyCase modal_case(bool damped, bool quick) {
     c.measure = "max_t |M^1/2 (q - q_exact)| / |M^1/2 q_0| over 20 periods of the fastest mode";
     c.dt_critical = critical_step(probe.p, probe_terms);
     // Damping takes the fastest modes' phase error away: the damped case starts coarser.
-    c.fractions = damped ? halving_ladder(1.0 / 8.0, quick ? 3 : 4)
-                         : halving_ladder(1.0 / 16.0, quick ? 3 : 5);
-    const double dt_fine = c.fractions.back() * c.dt_critical;
-    c.tolerance = 6.0 * sqr(omega_max * dt_fine);
+    second_order_ladder(c,
+                        damped ? halving_ladder(1.0 / 8.0, quick ? 3 : 4)
+                               : halving_ladder(1.0 / 16.0, quick ? 3 : 5),
+                        omega_max, 6.0);
     c.tolerance_note =
         "6 (omega_max dt)^2: the fastest mode's phase error over 20 periods is "
         "5.2 (omega_max dt)^2";
-    c.convergence = Convergence::second_order;
     c.note = "omega_max = " + fmt_g(omega_max, 6) +
              " rad/s, estimate 2/dt_c = " + fmt_g(2.0 / c.dt_critical, 6) +
              " rad/s, slowest mode " + fmt_g(modes->omega().minCoeff(), 6) + " rad/s";
 
-    const double dt_sample = c.fractions.front() * c.dt_critical;
-    const long samples = static_cast<long>(std::ceil(20.0 * 2.0 * pi / omega_max / dt_sample));
+    const auto [dt_sample, samples] = sampling_over(c, 20.0 * 2.0 * pi / omega_max);
     std::shared_ptr<const DampedResponse> response;
     if (damped) response = std::make_shared<DampedResponse>(*lin, q0, v0, dt_sample, samples);
     const double norm_0 = m_norm(q0, lin->mass);
@@ -124,14 +122,11 @@ VerifyCase energy_drift_case(bool quick) {
     c.reference = "energy conservation: kinetic + elastic = E_0";
     c.measure = "max_t |E(t) - E_0| / E_0 over 50 periods of the estimated fastest mode";
     c.dt_critical = critical_step(probe.p, bond_terms(probe));
-    c.fractions = halving_ladder(0.5, quick ? 4 : 7);
     const double omega_est = 2.0 / c.dt_critical;
-    const double dt_fine = c.fractions.back() * c.dt_critical;
-    c.tolerance = 0.25 * sqr(omega_est * dt_fine);
+    second_order_ladder(c, halving_ladder(0.5, quick ? 4 : 7), omega_est, 0.25);
     c.tolerance_note =
         "(omega dt)^2/4 with omega = 2/dt_c >= omega_max: the amplitude of Verlet's "
         "energy error of a harmonic mode";
-    c.convergence = Convergence::second_order;
 
     // Speeds that strain the bonds by about 1e-4: far from breaking, nearly linear.
     std::mt19937_64 gen(11);
@@ -142,8 +137,7 @@ VerifyCase energy_drift_case(bool quick) {
         v.emplace_back(speed * Vec3(u(gen), u(gen), u(gen)));
         w.emplace_back(speed / probe.p.radius[k] * Vec3(u(gen), u(gen), u(gen)));
     }
-    const double dt_sample = c.fractions.front() * c.dt_critical;
-    const long samples = static_cast<long>(std::ceil(50.0 * 2.0 * pi / omega_est / dt_sample));
+    const auto [dt_sample, samples] = sampling_over(c, 50.0 * 2.0 * pi / omega_est);
     c.run = [=](double dt) {
         BondedSystem s = helix_fiber(false, 0.0);
         s.p.velocity = v;

@@ -66,13 +66,10 @@ VerifyCase axial_pair_case(double D, bool quick) {
     c.reference = "damped oscillator m* u'' = -k_n u - d_n u', omega_0 = sqrt(k_n/m*), ratio D";
     c.measure = "max |u - u_exact| / u_0 over 3 periods";
     c.dt_critical = critical_step(probe.p, bond_terms(probe));
-    c.fractions = halving_ladder(0.5, quick ? 4 : 7);
-    const double dt_fine = c.fractions.back() * c.dt_critical;
-    c.tolerance = sqr(omega_0 * dt_fine);
+    second_order_ladder(c, halving_ladder(0.5, quick ? 4 : 7), omega_0, 1.0);
     c.tolerance_note =
         "(omega_0 dt)^2: Verlet's phase error (omega dt)^2/24 per radian over 3 periods is "
         "0.79 (omega_0 dt)^2";
-    c.convergence = Convergence::second_order;
 
     auto exact = [=](double t) {
         const double decay = std::exp(-D * omega_0 * t);
@@ -86,8 +83,7 @@ VerifyCase axial_pair_case(double D, bool quick) {
         return u_0 * decay *
                (std::cosh(omega_h * t) + D * omega_0 / omega_h * std::sinh(omega_h * t));
     };
-    const double dt_sample = c.fractions.front() * c.dt_critical;
-    const long samples = static_cast<long>(std::ceil(3.0 * T / dt_sample));
+    const auto [dt_sample, samples] = sampling_over(c, 3.0 * T);
     c.run = [=](double dt) {
         BondedSystem s = make();
         s.p.position[1].x() += u_0;
@@ -137,18 +133,14 @@ VerifyCase shear_pair_case(bool quick) {
         "y_0 cos(omega t)";
     c.measure = "max |s_t - y_0 cos(omega t)| / y_0 over 3 periods";
     c.dt_critical = critical_step(probe.p, bond_terms(probe));
-    c.fractions = halving_ladder(0.5, quick ? 4 : 7);
-    const double dt_fine = c.fractions.back() * c.dt_critical;
-    c.tolerance = sqr(omega * dt_fine);
+    second_order_ladder(c, halving_ladder(0.5, quick ? 4 : 7), omega, 1.0);
     c.tolerance_note = "(omega dt)^2, as the axial pair";
-    c.convergence = Convergence::second_order;
     const ShearFrequencyCheck check = shear_pair_frequencies();
     c.note = "linearised modal analysis of the pair: omega = " + fmt_g(check.omega_modal, 10) +
              " rad/s, formula " + fmt_g(check.omega_formula, 10) + " rad/s (relative difference " +
              fmt_g(std::abs(check.omega_modal / check.omega_formula - 1.0), 2) + ")";
 
-    const double dt_sample = c.fractions.front() * c.dt_critical;
-    const long samples = static_cast<long>(std::ceil(3.0 * T / dt_sample));
+    const auto [dt_sample, samples] = sampling_over(c, 3.0 * T);
     c.run = [=](double dt) {
         BondedSystem s = shear_pair();
         s.p.position[1].y() += y_0;
