@@ -1,5 +1,6 @@
 #include "geometry/centreline.hpp"
 
+#include <cmath>
 #include <sstream>
 
 namespace fiberdem::geometry {
@@ -26,6 +27,14 @@ GeometryError too_short_error(const std::string& label, double L, double s_0, bo
                 << " m of its start, so no second sphere fits";
     }
     return GeometryError(message.str());
+}
+
+std::size_t length_fit_chords(const std::string& label, double L, double s_0, bool closed,
+                              std::size_t walked, double remainder) {
+    const std::size_t m = walked - 1 + static_cast<std::size_t>(std::lround(remainder / s_0));
+    const std::size_t n_centres = closed ? m : m + 1;
+    if (n_centres < (closed ? 3u : 2u)) throw too_short_error(label, L, s_0, closed, n_centres);
+    return m;
 }
 
 }  // namespace fiberdem::geometry

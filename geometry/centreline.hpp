@@ -19,6 +19,13 @@ struct GeometryError : std::runtime_error {
 GeometryError too_short_error(const std::string& label, double L, double s_0, bool closed,
                               std::size_t n_centres);
 
+/// Fit by length: the number m of equal chords that changes the spacing least, after a walk at
+/// s_0 placed `walked` centres, the last `remainder` [m] short of the curve's end (the remainder
+/// rounds to a whole chord). Throws too_short_error when m chords give fewer centres than the
+/// curve needs (2 open, 3 closed).
+std::size_t length_fit_chords(const std::string& label, double L, double s_0, bool closed,
+                              std::size_t walked, double remainder);
+
 struct Centreline {
     std::vector<Vec3> points;      ///< polyline vertices [m], consecutive duplicates removed
     std::vector<Vec3> velocities;  ///< empty, or the initial velocity at each vertex [m/s]

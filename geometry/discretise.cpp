@@ -194,11 +194,8 @@ SphereChain discretise(const Centreline& curve, double s_0, Fit fit) {
     if (fit == Fit::length) {
         // Stretch or squeeze, whichever changes the spacing least: the remainder rounds to a
         // whole number of chords. m chords end on the curve end (a ring: on its start).
-        const double remainder = L - line.arc(centres.back());
-        const std::size_t m = centres.size() - 1 + std::size_t(std::lround(remainder / s_0));
-        const std::size_t n_centres = curve.closed ? m : m + 1;
-        if (n_centres < min_centres)
-            throw too_short_error(curve.label, L, s_0, curve.closed, n_centres);
+        const std::size_t m = length_fit_chords(curve.label, L, s_0, curve.closed, centres.size(),
+                                                L - line.arc(centres.back()));
         s = fit_spacing(line, m, s_0, curve.label);
         centres.resize(1);
         for (std::size_t i = 1; i < m; ++i) {

@@ -293,11 +293,8 @@ SphereChain discretise(const ParametricCurve& curve, double s_0, Fit fit) {
     }
     double s = s_0;
     if (fit == Fit::length) {
-        const double remainder = L - sampled.arc(centres.back());
-        const std::size_t m = centres.size() - 1 + std::size_t(std::lround(remainder / s_0));
-        const std::size_t n_centres = curve.closed ? m : m + 1;
-        if (n_centres < min_centres)
-            throw too_short_error(curve.label, L, s_0, curve.closed, n_centres);
+        const std::size_t m = length_fit_chords(curve.label, L, s_0, curve.closed, centres.size(),
+                                                L - sampled.arc(centres.back()));
         LengthFit length_fit{sampled, m, sampled.samples().back().x, {}};
         s = solve_length_fit(length_fit, s_0, curve.label, L);
         centres = length_fit.centres;
