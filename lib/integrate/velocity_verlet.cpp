@@ -61,18 +61,31 @@ FIBERDEM_HOT_LOOP VelocityVerlet::Motion kick_range(Particles& p, const ForceTor
                                                     const Vec3* omega_half, std::size_t begin,
                                                     std::size_t end) {
     const double h = 0.5 * dt;
-    VelocityVerlet::Motion m;
+    // Non-aliasing pointers and scalar sums, as in kick_drift_range.
+    Vec3* __restrict v = p.velocity.data();
+    Vec3* __restrict omega = p.angular_velocity.data();
+    const Vec3* __restrict force = ft.force.data();
+    const Vec3* __restrict torque = ft.torque.data();
+    const double* __restrict mass = p.mass.data();
+    const double* __restrict inertia = p.inertia.data();
+    const std::uint8_t* __restrict fixed = p.fixed.data();
+    double kinetic = 0.0;
+    Vec3 momentum = Vec3::Zero();
     for (std::size_t i = begin; i < end; ++i) {
-        if (p.fixed[i]) {
-            p.velocity[i] = p.angular_velocity[i] = Vec3::Zero();
+        if (fixed[i]) {
+            v[i] = omega[i] = Vec3::Zero();
             continue;
         }
-        p.velocity[i] = v_half[i] + (h * inv_mass[i]) * ft.force[i];
-        p.angular_velocity[i] = omega_half[i] + (h * inv_inertia[i]) * ft.torque[i];
-        m.kinetic += 0.5 * (p.mass[i] * p.velocity[i].squaredNorm() +
-                            p.inertia[i] * p.angular_velocity[i].squaredNorm());
-        m.momentum += p.mass[i] * p.velocity[i];
+        const Vec3 v_new = v_half[i] + (h * inv_mass[i]) * force[i];
+        const Vec3 omega_new = omega_half[i] + (h * inv_inertia[i]) * torque[i];
+        v[i] = v_new;
+        omega[i] = omega_new;
+        kinetic += 0.5 * (mass[i] * v_new.squaredNorm() + inertia[i] * omega_new.squaredNorm());
+        momentum += mass[i] * v_new;
     }
+    VelocityVerlet::Motion m;
+    m.kinetic = kinetic;
+    m.momentum = momentum;
     return m;
 }
 
