@@ -29,33 +29,40 @@ inline constexpr std::size_t default_grain = 2 * parallel_block;
 int thread_index();
 int team_size();
 
-/// The spheres [first, last) of thread t of a team of `team`: whole blocks of parallel_block,
-/// contiguous, shared out as the static schedule of parallel_blocks does (the first n_blocks %
-/// team threads take one block more), so that a loop using it finds its spheres in its core's
-/// cache.
-inline std::pair<std::size_t, std::size_t> team_range(std::size_t n, std::size_t t,
-                                                      std::size_t team) {
-    const std::size_t blocks = (n + parallel_block - 1) / parallel_block;
+/// The blocks [first, last) of `blocks` that thread t of a team of `team` takes: contiguous,
+/// the first blocks % team threads one block more. Every loop of the step splits the spheres
+/// this way, so that a thread finds the spheres it works on in its own core's cache.
+inline std::pair<std::size_t, std::size_t> team_blocks(std::size_t blocks, std::size_t t,
+                                                       std::size_t team) {
     const std::size_t q = blocks / team, r = blocks % team;
     const std::size_t first = t * q + (t < r ? t : r);
-    const std::size_t count = q + (t < r ? 1 : 0);
+    return {first, first + q + (t < r ? 1 : 0)};
+}
+
+/// The spheres [first, last) of [0, n) that thread t of a team of `team` takes (team_blocks of
+/// blocks of parallel_block).
+inline std::pair<std::size_t, std::size_t> team_range(std::size_t n, std::size_t t,
+                                                      std::size_t team) {
+    const auto [first, last] = team_blocks((n + parallel_block - 1) / parallel_block, t, team);
     const auto at = [n](std::size_t block) {
         return block * parallel_block < n ? block * parallel_block : n;
     };
-    return {at(first), at(first + count)};
+    return {at(first), at(last)};
 }
 
-/// Runs body(begin, end) over [0, n) in blocks of parallel_block, blocks spread over the threads
-/// when n >= grain.
+/// Runs body(begin, end) over [0, n) in blocks of parallel_block, the blocks split over the
+/// threads by team_blocks when n >= grain.
 template <class Body>
 void parallel_blocks(std::size_t n, Body&& body, std::size_t grain = default_grain) {
-    const std::ptrdiff_t blocks =
-        static_cast<std::ptrdiff_t>((n + parallel_block - 1) / parallel_block);
-#pragma omp parallel for schedule(static) if (n >= grain)
-    for (std::ptrdiff_t k = 0; k < blocks; ++k) {
-        const std::size_t begin = static_cast<std::size_t>(k) * parallel_block;
-        const std::size_t end = begin + parallel_block < n ? begin + parallel_block : n;
-        body(begin, end);
+    const std::size_t blocks = (n + parallel_block - 1) / parallel_block;
+#pragma omp parallel if (n >= grain)
+    {
+        const auto [first, last] = team_blocks(blocks, static_cast<std::size_t>(thread_index()),
+                                               static_cast<std::size_t>(team_size()));
+        for (std::size_t k = first; k < last; ++k) {
+            const std::size_t begin = k * parallel_block;
+            body(begin, begin + parallel_block < n ? begin + parallel_block : n);
+        }
     }
 }
 
@@ -66,12 +73,12 @@ T parallel_reduce(std::size_t n, Body&& body, std::size_t grain = default_grain)
     const std::size_t blocks = (n + parallel_block - 1) / parallel_block;
     if (blocks <= 1) return n == 0 ? T() : body(std::size_t{0}, n);
     std::vector<T> partial(blocks);
-#pragma omp parallel for schedule(static) if (n >= grain)
-    for (std::ptrdiff_t k = 0; k < static_cast<std::ptrdiff_t>(blocks); ++k) {
-        const std::size_t begin = static_cast<std::size_t>(k) * parallel_block;
-        const std::size_t end = begin + parallel_block < n ? begin + parallel_block : n;
-        partial[static_cast<std::size_t>(k)] = body(begin, end);
-    }
+    parallel_blocks(
+        n,
+        [&](std::size_t begin, std::size_t end) {
+            partial[begin / parallel_block] = body(begin, end);
+        },
+        grain);
     T sum = partial[0];
     for (std::size_t k = 1; k < blocks; ++k) sum += partial[k];
     return sum;

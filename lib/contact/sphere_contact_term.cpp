@@ -149,10 +149,9 @@ TermEnergy SphereContactTerm::compute(const Particles& p, ForceTorque& ft, const
     partial_.assign(blocks, SphereContactTerm::Partial{});
     const ContactRows rows{list_.row_start().data(), list_.partner().data(), &pairs_,
                            history_.data()};
-    // Thread t takes the rows of one contiguous range of spheres, the same range the other
-    // loops give it (lib/parallel.hpp: blocks of parallel_block, shared out as by a static
-    // schedule), so that its spheres stay in its core's cache. Pairs reaching into a later
-    // range leave the partner's force for its owner, who adds it after the barrier.
+    // Thread t takes the rows of its own range of spheres (team_range, the split of every
+    // loop in lib/parallel.hpp), so that its spheres stay in its core's cache. Pairs reaching into
+    // a later range leave the partner's force for its owner, who adds it after the barrier.
     const int threads = n >= default_grain ? thread_count() : 1;
     deferred_.resize(static_cast<std::size_t>(threads));
     auto run_range = [&](std::size_t t, std::size_t team) {
