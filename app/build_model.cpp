@@ -182,17 +182,23 @@ Vec3 mesh_centre(const TriangleMesh& mesh) {
 
 }  // namespace
 
-std::vector<MeshWall> mesh_walls(const Scene& scene, const Model& model) {
-    std::vector<MeshWall> walls;
+std::vector<WallMotion> mesh_wall_motions(const Scene& scene, const Model& model) {
+    std::vector<WallMotion> motions;
     for (const WallSpec& w : scene.walls) {
         if (w.type != WallSpec::Type::mesh) continue;
-        const std::size_t k = walls.size();
-        const TriangleMesh& mesh = model.mesh_walls[k];
-        const WallMotion motion{w.velocity, w.angular_velocity,
-                                w.rotation_centre.value_or(mesh_centre(mesh))};
-        walls.push_back(
-            MeshWall{mesh, model.contact_materials[model.mesh_wall_material[k]], motion});
+        const TriangleMesh& mesh = model.mesh_walls[motions.size()];
+        motions.push_back(WallMotion{w.velocity, w.angular_velocity,
+                                     w.rotation_centre.value_or(mesh_centre(mesh))});
     }
+    return motions;
+}
+
+std::vector<MeshWall> mesh_walls(const Scene& scene, const Model& model) {
+    const std::vector<WallMotion> motions = mesh_wall_motions(scene, model);
+    std::vector<MeshWall> walls;
+    for (std::size_t k = 0; k < motions.size(); ++k)
+        walls.push_back(MeshWall{model.mesh_walls[k],
+                                 model.contact_materials[model.mesh_wall_material[k]], motions[k]});
     return walls;
 }
 

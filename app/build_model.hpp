@@ -60,6 +60,10 @@ std::optional<std::string> sphere_contacts_needed(const Scene& scene, const Mode
 /// The mesh walls of the scene with their materials and motions, in scene order.
 std::vector<MeshWall> mesh_walls(const Scene& scene, const Model& model);
 
+/// The prescribed motion of each mesh wall, in scene order (a rotation about the mesh's box
+/// centre unless the scene gives one).
+std::vector<WallMotion> mesh_wall_motions(const Scene& scene, const Model& model);
+
 /// Bounding box of the sphere surfaces [m].
 struct Box {
     Vec3 lo, hi;

@@ -59,14 +59,14 @@ WallMesh plane_patches(const std::vector<PlaneWall>& walls, const Box& box) {
 // The mesh walls appended to the plane patches, numbered after the planes (wall_id).
 WallMesh wall_surfaces(const Scene& scene, const Model& model) {
     WallMesh mesh = plane_patches(model.walls, bounding_box(model.particles));
-    const std::vector<MeshWall> meshes = mesh_walls(scene, model);
+    const std::vector<WallMotion> motions = mesh_wall_motions(scene, model);
     for (std::size_t w = 0; w < model.mesh_walls.size(); ++w) {
         const TriangleMesh& m = model.mesh_walls[w];
         const int base = static_cast<int>(mesh.vertices.size());
         mesh.vertices.insert(mesh.vertices.end(), m.vertices.begin(), m.vertices.end());
         mesh.vertex_wall.insert(mesh.vertex_wall.end(), m.vertices.size(),
                                 static_cast<int>(model.walls.size() + w));
-        mesh.motion.push_back(meshes[w].motion);
+        mesh.motion.push_back(motions[w]);
         for (const auto& t : m.triangles) {
             mesh.triangles.push_back({base + t[0], base + t[1], base + t[2]});
             mesh.wall_id.push_back(static_cast<int>(model.walls.size() + w));

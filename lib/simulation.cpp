@@ -39,7 +39,7 @@ Simulation::Simulation(Particles& p, std::vector<std::unique_ptr<ForceTerm>> ter
     for (const auto& term : terms_) neutral = neutral && term->centre_of_mass_neutral();
     for (std::size_t i = 0; i < p_.size() && neutral; ++i) neutral = !p_.fixed[i];
     if (neutral) {
-        for (const double m : p_.mass) total_mass_ = total_mass_ + m;
+        for (const double m : p_.mass) total_mass_ += m;
         momentum_ = fiberdem::momentum(p_).linear;
         initial_internal_cm_ = internal_energy_cm();
     }

@@ -77,12 +77,22 @@ void SeriesWriter::write_walls_step(std::size_t index, double time, const WallMe
 void SeriesWriter::write_step(std::size_t index, double time, const Particles& particles,
                               const ForceTorque& ft, const Bonds& bonds,
                               const BondObservables& observables) {
-    write_step(index, time, particles, ft, bonds, [&]() { return observables; });
+    write_step_files(index, time, particles, ft, [&](const std::filesystem::path& path) {
+        write_bonds_vtu(path, particles, bonds, observables);
+    });
 }
 
 void SeriesWriter::write_step(std::size_t index, double time, const Particles& particles,
                               const ForceTorque& ft, const Bonds& bonds,
                               const std::function<BondObservables()>& observe) {
+    write_step_files(index, time, particles, ft, [&](const std::filesystem::path& path) {
+        write_bonds_vtu(path, particles, bonds, observe());
+    });
+}
+
+void SeriesWriter::write_step_files(
+    std::size_t index, double time, const Particles& particles, const ForceTorque& ft,
+    const std::function<void(const std::filesystem::path&)>& write_bonds) {
     // Check the time first, so a rejected step leaves no file behind.
     check_later(directory_, particles_, "step ", index, time);
 
@@ -90,7 +100,7 @@ void SeriesWriter::write_step(std::size_t index, double time, const Particles& p
     const std::string particles_file = numbered_file("particles", index);
     const std::string bonds_file = numbered_file("bonds", index);
     write_particles_vtu(directory_ / particles_file, particles, ft);
-    write_bonds_vtu(directory_ / bonds_file, particles, bonds, observe());
+    write_bonds(directory_ / bonds_file);
     particles_.add(time, particles_file);
     bonds_.add(time, bonds_file);
     particles_.write();

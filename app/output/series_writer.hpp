@@ -55,6 +55,11 @@ class SeriesWriter {
     const std::filesystem::path& directory() const { return directory_; }
 
   private:
+    /// The particles file, then write_bonds(path of the bonds file), then both collections.
+    void write_step_files(std::size_t index, double time, const Particles& particles,
+                          const ForceTorque& ft,
+                          const std::function<void(const std::filesystem::path&)>& write_bonds);
+
     std::filesystem::path directory_;
     PvdCollection particles_;
     PvdCollection bonds_;
