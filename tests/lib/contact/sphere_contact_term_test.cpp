@@ -14,6 +14,7 @@
 
 #include "lib/bond/bond_creation.hpp"
 #include "lib/bond/bond_term.hpp"
+#include "lib/parallel.hpp"
 #include "lib/simulation.hpp"
 #include "tests/lib/contact/impact_support.hpp"
 #include "tests/lib/test_support.hpp"
@@ -161,6 +162,59 @@ TEST_CASE("sphere contacts: linear and angular momentum are conserved to round-o
     CHECK(sim.energy().dissipated > 0.0);
     CHECK(dP <= momentum_tol);
     CHECK(dL <= momentum_tol);
+}
+
+TEST_CASE("sphere contacts: threads change no bit when the contacts crowd the first spheres",
+          "[contact][threads]") {
+    // 392 pressed-together spheres first, then 1,608 far apart and at rest: the rows' work sits in
+    // the first fifth of the spheres, so the split by work (rows_of) cuts the threads' rows far
+    // from the split of the spheres. The sums must still be the same additions in the same order.
+    auto scene = [] {
+        test::Random rng(11);
+        Particles p;
+        // The lattice sites in random order: a sphere's partners lie in every thread's rows.
+        std::vector<int> site(392);
+        for (int k = 0; k < 392; ++k) site[k] = k;
+        for (int k = 391; k > 0; --k)
+            std::swap(site[k], site[static_cast<int>(rng.uniform(0.0, k + 1.0)) % (k + 1)]);
+        for (int k = 0; k < 392; ++k) {
+            const int c = site[k];
+            p.add(1.95e-3 * Vec3(c % 7, (c / 7) % 7, c / 49), rng.uniform(0.95e-3, 1.0e-3),
+                  k % 3 == 0 ? rho_a : rho_b, k, k % 2);
+            p.velocity[p.size() - 1] = rng.vector(0.5);
+            p.angular_velocity[p.size() - 1] = rng.vector(300.0);
+        }
+        for (int k = 0; k < 1608; ++k)
+            p.add(Vec3(0.1, 0.0, 0.0) + 5e-3 * Vec3(k % 12, (k / 12) % 12, k / 144), 1.0e-3, rho_b,
+                  392 + k, 0);
+        return p;
+    };
+    const int before = thread_count();
+    std::vector<Particles> runs;
+    std::size_t most = 0;
+    for (const int threads : {1, 2, 3}) {
+        set_thread_count(threads);
+        runs.push_back(scene());
+        std::vector<std::unique_ptr<ForceTerm>> terms;
+        terms.push_back(contacts({material(0.5, 0.5), material(0.8, 0.3)}));
+        auto* term = static_cast<SphereContactTerm*>(terms[0].get());
+        Simulation sim(runs.back(), std::move(terms), 2e-7, 0.0);
+        for (int s = 0; s < 2000; ++s) {
+            sim.step();
+            most = std::max(most, term->contact_count());
+        }
+        REQUIRE_FALSE(sim.divergence());
+        CHECK(term->neighbor_list().builds() >= 2);
+    }
+    set_thread_count(before);
+    std::cout << "[measured] 2,000 spheres, 2000 steps, up to " << most
+              << " contacts: positions and spins bitwise equal on 1, 2 and 3 threads\n";
+    CHECK(most >= 50);
+    for (std::size_t r = 1; r < runs.size(); ++r) {
+        CHECK(runs[r].position == runs[0].position);
+        CHECK(runs[r].velocity == runs[0].velocity);
+        CHECK(runs[r].angular_velocity == runs[0].angular_velocity);
+    }
 }
 
 TEST_CASE("neighbour list: the cell-list build finds exactly the brute-force pairs",
