@@ -46,34 +46,6 @@ void SphereContactTerm::rebuild(const Particles& p) {
     old_history_ = {};
     list_.release_previous();
     broken_at_build_ = bonds_ != nullptr ? bonds_->broken : 0;
-    // The work of the blocks of rows, summed, for the split into threads (rows_of). The pairs
-    // in contact now (a tangential history) will most likely be in contact until the next build.
-    const std::size_t n = p.size();
-    const std::size_t blocks = (n + rows_per_block - 1) / rows_per_block;
-    work_before_.assign(blocks + 1, 0);
-    for (std::size_t b = 0; b < blocks; ++b) {
-        const std::size_t end = std::min(n, (b + 1) * rows_per_block);
-        std::size_t work = (end - b * rows_per_block) * row_work;
-        for (auto k = static_cast<std::size_t>(list_.row_start()[b * rows_per_block]);
-             k < static_cast<std::size_t>(list_.row_start()[end]); ++k)
-            work += history_[k] == Vec3::Zero() ? listed_work : touching_work;
-        work_before_[b + 1] = work_before_[b] + work;
-    }
-}
-
-std::pair<std::size_t, std::size_t> SphereContactTerm::rows_of(std::size_t n, std::size_t t,
-                                                               std::size_t team) const {
-    // The first block whose work before it reaches t/team of the total.
-    const auto cut = [&](std::size_t u) -> std::size_t {
-        if (u == 0) return 0;
-        if (u == team) return n;
-        const std::size_t target = (work_before_.back() * u + team - 1) / team;
-        const auto b = static_cast<std::size_t>(
-            std::lower_bound(work_before_.begin(), work_before_.end(), target) -
-            work_before_.begin());
-        return std::min(n, b * rows_per_block);
-    };
-    return {cut(t), cut(t + 1)};
 }
 
 namespace {
@@ -172,6 +144,7 @@ TermEnergy SphereContactTerm::compute(const Particles& p, ForceTorque& ft, const
     }
 
     // Rows in blocks, last block first; the blocks' partial sums are added in block order.
+    constexpr std::size_t rows_per_block = 128;
     const std::size_t blocks = (n + rows_per_block - 1) / rows_per_block;
     partial_.assign(blocks, SphereContactTerm::Partial{});
     const ContactRows rows{list_.row_start().data(), list_.partner().data(), &pairs_,
@@ -182,7 +155,7 @@ TermEnergy SphereContactTerm::compute(const Particles& p, ForceTorque& ft, const
     const int threads = n >= default_grain ? thread_count() : 1;
     deferred_.resize(static_cast<std::size_t>(threads));
     auto run_range = [&](std::size_t t, std::size_t team) {
-        const auto [first, last] = rows_of(n, t, team);
+        const auto [first, last] = team_range(n, t, team);
         std::vector<Deferred>& out = deferred_[t];
         out.clear();
         for (std::size_t b = (last + rows_per_block - 1) / rows_per_block;

@@ -63,14 +63,7 @@ class SphereContactTerm final : public ForceTerm {
     };
 
   private:
-    static constexpr std::size_t rows_per_block = 128;
-    /// Relative cost of a row, a listed pair apart and a pair in contact, measured on the
-    /// fiber pile (docs/performance.md): what the split of the rows into threads balances.
-    static constexpr std::size_t row_work = 1, listed_work = 2, touching_work = 24;
     void rebuild(const Particles& p);
-    /// The rows [first, last) of thread t of a team: contiguous whole blocks, cut by work.
-    std::pair<std::size_t, std::size_t> rows_of(std::size_t n, std::size_t t,
-                                                std::size_t team) const;
 
     std::vector<ContactMaterial> materials_;
     HertzMindlinPairTable pairs_;
@@ -81,8 +74,7 @@ class SphereContactTerm final : public ForceTerm {
     std::vector<Vec3> history_, old_history_;
     std::vector<std::vector<Deferred>> deferred_;  ///< per thread: forces for later ranges
     double rebuild_seconds_ = 0.0;
-    std::vector<Partial> partial_;          ///< per block of rows, added in block order
-    std::vector<std::size_t> work_before_;  ///< work of the blocks of rows before block b
+    std::vector<Partial> partial_;  ///< per block of rows, added in block order
     std::size_t contacts_ = 0;
     double max_overlap_ = 0.0;
 };

@@ -164,29 +164,30 @@ TEST_CASE("sphere contacts: linear and angular momentum are conserved to round-o
     CHECK(dL <= momentum_tol);
 }
 
-TEST_CASE("sphere contacts: threads change no bit when the contacts crowd the first spheres",
+TEST_CASE("sphere contacts: threads change no bit when every range holds partners of every other",
           "[contact][threads]") {
-    // 392 pressed-together spheres first, then 1,608 far apart and at rest: the rows' work sits in
-    // the first fifth of the spheres, so the split by work (rows_of) cuts the threads' rows far
-    // from the split of the spheres. The sums must still be the same additions in the same order.
+    // 392 pressed-together spheres and 1,608 far apart and at rest, all numbered in random order:
+    // a sphere's partners lie in every thread's range, so that the terms deferred from all the
+    // earlier ranges must be added in the one order (descending row) that one thread makes.
     auto scene = [] {
         test::Random rng(11);
+        std::vector<int> order(2000);
+        for (int k = 0; k < 2000; ++k) order[k] = k;
+        for (int k = 1999; k > 0; --k)
+            std::swap(order[k], order[static_cast<int>(rng.uniform(0.0, k + 1.0)) % (k + 1)]);
         Particles p;
-        // The lattice sites in random order: a sphere's partners lie in every thread's rows.
-        std::vector<int> site(392);
-        for (int k = 0; k < 392; ++k) site[k] = k;
-        for (int k = 391; k > 0; --k)
-            std::swap(site[k], site[static_cast<int>(rng.uniform(0.0, k + 1.0)) % (k + 1)]);
-        for (int k = 0; k < 392; ++k) {
-            const int c = site[k];
-            p.add(1.95e-3 * Vec3(c % 7, (c / 7) % 7, c / 49), rng.uniform(0.95e-3, 1.0e-3),
-                  k % 3 == 0 ? rho_a : rho_b, k, k % 2);
-            p.velocity[p.size() - 1] = rng.vector(0.5);
-            p.angular_velocity[p.size() - 1] = rng.vector(300.0);
+        for (const int c : order) {
+            if (c < 392) {  // the pressed lattice, overlaps up to 0.05 mm
+                p.add(1.95e-3 * Vec3(c % 7, (c / 7) % 7, c / 49), rng.uniform(0.95e-3, 1.0e-3),
+                      c % 3 == 0 ? rho_a : rho_b, c, c % 2);
+                p.velocity[p.size() - 1] = rng.vector(0.5);
+                p.angular_velocity[p.size() - 1] = rng.vector(300.0);
+            } else {
+                const int k = c - 392;
+                p.add(Vec3(0.1, 0.0, 0.0) + 5e-3 * Vec3(k % 12, (k / 12) % 12, k / 144), 1.0e-3,
+                      rho_b, c, 0);
+            }
         }
-        for (int k = 0; k < 1608; ++k)
-            p.add(Vec3(0.1, 0.0, 0.0) + 5e-3 * Vec3(k % 12, (k / 12) % 12, k / 144), 1.0e-3, rho_b,
-                  392 + k, 0);
         return p;
     };
     const int before = thread_count();
