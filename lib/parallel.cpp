@@ -14,4 +14,10 @@ int thread_index() { return omp_get_thread_num(); }
 
 int team_size() { return omp_get_num_threads(); }
 
+void Team::barrier() const {
+    if (size > 1) {
+#pragma omp barrier
+    }
+}
+
 }  // namespace fiberdem

@@ -50,38 +50,87 @@ inline std::pair<std::size_t, std::size_t> team_range(std::size_t n, std::size_t
     return {at(first), at(last)};
 }
 
-/// Runs body(begin, end) over [0, n) in blocks of parallel_block, the blocks split over the
-/// threads by team_blocks when n >= grain.
-template <class Body>
-void parallel_blocks(std::size_t n, Body&& body, std::size_t grain = default_grain) {
-    const std::size_t blocks = (n + parallel_block - 1) / parallel_block;
-#pragma omp parallel if (n >= grain)
-    {
-        const auto [first, last] = team_blocks(blocks, static_cast<std::size_t>(thread_index()),
-                                               static_cast<std::size_t>(team_size()));
+/// Blocks of parallel_block items in [0, n).
+inline std::size_t block_count(std::size_t n) { return (n + parallel_block - 1) / parallel_block; }
+
+/// One thread of a team that runs a whole evaluation at once (ForceTerm::team_term,
+/// Simulation::step): code that takes a Team runs on every thread of the team, each thread on
+/// its own spheres. Team{} is a team of one: the same code on one thread, no region.
+struct Team {
+    std::size_t index = 0;  ///< this thread: 0 ... size - 1
+    std::size_t size = 1;
+
+    /// This thread's items of [0, n): team_range.
+    std::pair<std::size_t, std::size_t> range(std::size_t n) const {
+        return team_range(n, index, size);
+    }
+    /// Runs body(begin, end) over this thread's blocks of parallel_block items of [0, n).
+    template <class Body>
+    void for_blocks(std::size_t n, Body&& body) const {
+        const auto [first, last] = team_blocks(block_count(n), index, size);
         for (std::size_t k = first; k < last; ++k) {
             const std::size_t begin = k * parallel_block;
             body(begin, begin + parallel_block < n ? begin + parallel_block : n);
         }
     }
+    /// Waits until every thread of the team has come here (nothing for a team of one).
+    void barrier() const;
+};
+
+/// Runs body(team) on every thread of a team of thread_count() threads when n >= grain, else
+/// body(Team{}) on the calling thread.
+template <class Body>
+void run_team(std::size_t n, Body&& body, std::size_t grain = default_grain) {
+    if (n < grain || thread_count() == 1) {
+        body(Team{});
+        return;
+    }
+#pragma omp parallel
+    body(Team{static_cast<std::size_t>(thread_index()), static_cast<std::size_t>(team_size())});
+}
+
+/// Partial results of type T (T() is zero, T += T adds), one per block of [0, n), that the
+/// threads of a team fill; their total adds them in block order, so that it does not depend
+/// on the threads.
+template <class T>
+class BlockSums {
+  public:
+    /// Before the team runs (one thread).
+    void prepare(std::size_t n) { partial_.resize(block_count(n)); }
+    /// On every thread of the team: partial of block b = body(begin, end) of its own blocks.
+    template <class Body>
+    void compute(std::size_t n, const Team& team, Body&& body) {
+        team.for_blocks(n, [&](std::size_t begin, std::size_t end) {
+            partial_[begin / parallel_block] = body(begin, end);
+        });
+    }
+    /// After the team has finished (one thread).
+    T total() const {
+        if (partial_.empty()) return T();
+        T sum = partial_[0];
+        for (std::size_t k = 1; k < partial_.size(); ++k) sum += partial_[k];
+        return sum;
+    }
+
+  private:
+    std::vector<T> partial_;
+};
+
+/// Runs body(begin, end) over [0, n) in blocks of parallel_block, the blocks split over the
+/// threads by team_blocks when n >= grain.
+template <class Body>
+void parallel_blocks(std::size_t n, Body&& body, std::size_t grain = default_grain) {
+    run_team(n, [&](const Team& team) { team.for_blocks(n, body); }, grain);
 }
 
 /// As parallel_blocks, where body(begin, end) returns a partial result of type T (T() is zero,
 /// T += T adds). The partials are added in block order: the sum does not depend on the threads.
 template <class T, class Body>
 T parallel_reduce(std::size_t n, Body&& body, std::size_t grain = default_grain) {
-    const std::size_t blocks = (n + parallel_block - 1) / parallel_block;
-    if (blocks <= 1) return n == 0 ? T() : body(std::size_t{0}, n);
-    std::vector<T> partial(blocks);
-    parallel_blocks(
-        n,
-        [&](std::size_t begin, std::size_t end) {
-            partial[begin / parallel_block] = body(begin, end);
-        },
-        grain);
-    T sum = partial[0];
-    for (std::size_t k = 1; k < blocks; ++k) sum += partial[k];
-    return sum;
+    BlockSums<T> sums;
+    sums.prepare(n);
+    run_team(n, [&](const Team& team) { sums.compute(n, team, body); }, grain);
+    return sums.total();
 }
 
 }  // namespace fiberdem

@@ -22,6 +22,9 @@ Momentum momentum(const Particles& p) {
 Simulation::Simulation(Particles& p, std::vector<std::unique_ptr<ForceTerm>> terms, double dt,
                        double energy_floor)
     : p_(p), terms_(std::move(terms)), dt_(dt), energy_floor_(energy_floor) {
+    for (const auto& term : terms_)
+        if (TeamForceTerm* t = term->team_term()) team_terms_.push_back(t);
+    if (team_terms_.size() != terms_.size()) team_terms_.clear();
     // No time passes in the initial evaluation: contact histories must not advance.
     const TermEnergy e = evaluate_forces(0.0);
     energy_.kinetic = kinetic_energy(p_);
@@ -82,18 +85,62 @@ TermEnergy Simulation::evaluate_forces(double dt) {
     return sum;
 }
 
+TermEnergy Simulation::evaluate_forces_and_kick(VelocityVerlet::Motion& motion) {
+    const std::size_t n = p_.size();
+    if (ft_.force.size() != n) ft_.reset(n);
+    const StepContext ctx{time_, dt_};
+    auto t = profiling_ ? Clock::now() : Clock::time_point{};
+    auto lap = [&](double& seconds_of_part) {  // on one thread only
+        if (!profiling_) return;
+        const auto now = Clock::now();
+        seconds_of_part += seconds(t, now);
+        t = now;
+    };
+    std::vector<double>& term_seconds = profile_.term_seconds;
+    const std::size_t k_end = team_terms_.size();
+    for (std::size_t k = 0; k < k_end; ++k) {
+        team_terms_[k]->prepare(p_, ctx);
+        lap(term_seconds[k]);
+    }
+    integrator_.prepare_kick(p_);
+    run_team(n, [&](const Team& team) {
+        for (std::size_t k = 0; k < k_end; ++k) {
+            team_terms_[k]->compute_team(p_, ft_, ctx, team);
+            if (team.index == 0) lap(term_seconds[k]);
+        }
+        team.barrier();  // every sphere's forces are complete
+        integrator_.kick_team(p_, ft_, dt_, team);
+        if (team.index == 0) lap(profile_.integration_seconds);
+    });
+    TermEnergy sum;
+    for (std::size_t k = 0; k < k_end; ++k) {
+        sum += team_terms_[k]->finish();
+        lap(term_seconds[k]);
+    }
+    motion = integrator_.kick_total();
+    lap(profile_.integration_seconds);
+    return sum;
+}
+
 void Simulation::step() {
     const auto t0 = profiling_ ? Clock::now() : Clock::time_point{};
     integrator_.kick_drift(p_, ft_, dt_);
     ++steps_;
     time_ = static_cast<double>(steps_) * dt_;  // no accumulated round-off
-    const auto t1 = profiling_ ? Clock::now() : Clock::time_point{};
-    const TermEnergy e = evaluate_forces(dt_);
-    const auto t2 = profiling_ ? Clock::now() : Clock::time_point{};
-    const VelocityVerlet::Motion motion = integrator_.kick(p_, ft_, dt_);
+    if (profiling_) profile_.integration_seconds += seconds(t0, Clock::now());
+    TermEnergy e;
+    VelocityVerlet::Motion motion;
+    if (!team_terms_.empty()) {
+        // One thread team for all the terms and the kick.
+        e = evaluate_forces_and_kick(motion);
+    } else {
+        e = evaluate_forces(dt_);
+        const auto t2 = profiling_ ? Clock::now() : Clock::time_point{};
+        motion = integrator_.kick(p_, ft_, dt_);
+        if (profiling_) profile_.integration_seconds += seconds(t2, Clock::now());
+    }
     energy_.kinetic = motion.kinetic;
     momentum_ = motion.momentum;
-    const auto t3 = profiling_ ? Clock::now() : Clock::time_point{};
     energy_.elastic = e.potential;
     energy_.external = e.external;
     // Trapezoidal rule on the dissipation power keeps the balance second order.
@@ -102,7 +149,6 @@ void Simulation::step() {
     energy_.work += 0.5 * dt_ * (work_power_ + e.work);
     work_power_ = e.work;
     check();
-    if (profiling_) profile_.integration_seconds += seconds(t0, t1) + seconds(t2, t3);
 }
 
 void Simulation::check() {

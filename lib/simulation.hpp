@@ -67,10 +67,13 @@ class Simulation {
 
   private:
     TermEnergy evaluate_forces(double dt);
+    /// The forces and the second kick in one thread team (when every term is a TeamForceTerm).
+    TermEnergy evaluate_forces_and_kick(VelocityVerlet::Motion& motion);
     void check();
 
     Particles& p_;
     std::vector<std::unique_ptr<ForceTerm>> terms_;
+    std::vector<TeamForceTerm*> team_terms_;  // all of terms_, or empty
     double dt_;
     double energy_floor_;
     ForceTorque ft_;

@@ -93,8 +93,15 @@ FIBERDEM_HOT_LOOP TermEnergy bond_chunk(const Particles& p, Bonds& bonds, ForceT
     return total;
 }
 
+/// The chunks' energies in chunk order, not thread order: independent of the thread count.
+TermEnergy chunk_total(const std::vector<TermEnergy>& partial) {
+    TermEnergy total;
+    for (const TermEnergy& e : partial) total += e;
+    return total;
+}
+
 template <bool Bending, bool Damping>
-class CohesionFiberBondTerm final : public ForceTerm {
+class CohesionFiberBondTerm final : public TeamForceTerm {
   public:
     explicit CohesionFiberBondTerm(Bonds& bonds)
         : bonds_(bonds), schedule_(BondSchedule::of(bonds)), partial_(schedule_.chunks) {}
@@ -109,9 +116,14 @@ class CohesionFiberBondTerm final : public ForceTerm {
         return s.str();
     }
 
-    TermEnergy compute(const Particles& p, ForceTorque& ft, const StepContext&) override {
-        return accumulate_bond_forces<Bending, Damping>(p, bonds_, schedule_, partial_, ft);
+    void prepare(const Particles&, const StepContext&) override {
+        partial_.resize(schedule_.chunks);
     }
+    void compute_team(const Particles& p, ForceTorque& ft, const StepContext&,
+                      const Team& team) override {
+        accumulate_bond_forces_team<Bending, Damping>(p, bonds_, schedule_, partial_, ft, team);
+    }
+    TermEnergy finish() override { return chunk_total(partial_); }
 
     std::vector<TimeStepLimit> time_step_limits(const Particles& p) const override {
         return bond_time_step_limits(p, bonds_, Bending);
@@ -126,26 +138,33 @@ class CohesionFiberBondTerm final : public ForceTerm {
 }  // namespace
 
 template <bool Bending, bool Damping>
-TermEnergy accumulate_bond_forces(const Particles& p, Bonds& bonds, const BondSchedule& schedule,
-                                  std::vector<TermEnergy>& partial, ForceTorque& ft) {
+void accumulate_bond_forces_team(const Particles& p, Bonds& bonds, const BondSchedule& schedule,
+                                 std::vector<TermEnergy>& partial, ForceTorque& ft,
+                                 const Team& team) {
     const std::size_t n = bonds.size();
-    partial.resize(schedule.chunks);
-    // One team of threads for all colours (starting one costs more than the barrier between).
-#pragma omp parallel if (n >= default_grain)
+    // A chunk's bonds write spheres of other threads too: no other term may be adding forces
+    // meanwhile, and the colours run one after the other.
+    team.barrier();
     for (const std::vector<std::uint32_t>& chunks : schedule.colours) {
-        const auto count = static_cast<std::ptrdiff_t>(chunks.size());
-#pragma omp for schedule(static)
-        for (std::ptrdiff_t k = 0; k < count; ++k) {
-            const std::size_t c = chunks[static_cast<std::size_t>(k)];
+        const auto [first, last] = team_blocks(chunks.size(), team.index, team.size);
+        for (std::size_t k = first; k < last; ++k) {
+            const std::size_t c = chunks[k];
             const std::size_t begin = c * BondSchedule::chunk_size;
             partial[c] = bond_chunk<Bending, Damping>(
                 p, bonds, ft, begin, std::min(n, begin + BondSchedule::chunk_size));
         }
+        team.barrier();
     }
-    // Chunk order, not thread order: the energy is independent of the thread count too.
-    TermEnergy total;
-    for (const TermEnergy& e : partial) total += e;
-    return total;
+}
+
+template <bool Bending, bool Damping>
+TermEnergy accumulate_bond_forces(const Particles& p, Bonds& bonds, const BondSchedule& schedule,
+                                  std::vector<TermEnergy>& partial, ForceTorque& ft) {
+    partial.resize(schedule.chunks);
+    run_team(bonds.size(), [&](const Team& team) {
+        accumulate_bond_forces_team<Bending, Damping>(p, bonds, schedule, partial, ft, team);
+    });
+    return chunk_total(partial);
 }
 
 template <bool Bending, bool Damping>

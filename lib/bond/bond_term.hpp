@@ -17,6 +17,12 @@ template <bool Bending, bool Damping>
 TermEnergy accumulate_bond_forces(const Particles& p, Bonds& bonds, const BondSchedule& schedule,
                                   std::vector<TermEnergy>& partial, ForceTorque& ft);
 
+/// The same on one thread of a team (every thread of it calls this; TeamForceTerm): partial
+/// must hold schedule.chunks entries; their sum in chunk order is the energy.
+template <bool Bending, bool Damping>
+void accumulate_bond_forces_team(const Particles& p, Bonds& bonds, const BondSchedule& schedule,
+                                 std::vector<TermEnergy>& partial, ForceTorque& ft,
+                                 const Team& team);
 /// As above with a schedule made for this call (tests, one-off evaluations).
 template <bool Bending, bool Damping>
 TermEnergy accumulate_bond_forces(const Particles& p, Bonds& bonds, ForceTorque& ft);

@@ -131,60 +131,62 @@ FIBERDEM_HOT_LOOP SphereContactTerm::Partial contact_rows(
 
 }  // namespace
 
-TermEnergy SphereContactTerm::compute(const Particles& p, ForceTorque& ft, const StepContext& ctx) {
-    const std::size_t n = p.size();
-    // A broken bond turns its pair into a contact pair: rebuild so that the list has it.
-    // (A counter, not a scan of the bonds: this runs every step.)
-    const bool bonds_changed = bonds_ != nullptr && bonds_->broken != broken_at_build_;
-    if (bonds_changed || list_.stale(p)) {
-        const auto t0 = std::chrono::steady_clock::now();
-        rebuild(p);
-        rebuild_seconds_ +=
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    }
+void SphereContactTerm::timed_rebuild(const Particles& p) {
+    const auto t0 = std::chrono::steady_clock::now();
+    rebuild(p);
+    rebuild_seconds_ +=
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
 
-    // Rows in blocks, last block first; the blocks' partial sums are added in block order.
-    constexpr std::size_t rows_per_block = 128;
-    const std::size_t blocks = (n + rows_per_block - 1) / rows_per_block;
-    partial_.assign(blocks, SphereContactTerm::Partial{});
+bool SphereContactTerm::bonds_changed() const {
+    // A counter, not a scan of the bonds: this runs every step.
+    return bonds_ != nullptr && bonds_->broken != broken_at_build_;
+}
+
+void SphereContactTerm::prepare(const Particles& p, const StepContext&) {
+    if (bonds_changed() || list_.stale(p)) timed_rebuild(p);
+    partial_.assign((p.size() + rows_per_block - 1) / rows_per_block, SphereContactTerm::Partial{});
+    deferred_.resize(static_cast<std::size_t>(std::max(1, thread_count())));
+}
+
+void SphereContactTerm::compute_team(const Particles& p, ForceTorque& ft, const StepContext& ctx,
+                                     const Team& team) {
+    // A bond that broke in this evaluation (the bond term comes first) turns its pair into a
+    // contact pair: rebuild now, so that the list has it. Rare: one thread builds.
+    if (bonds_changed()) {
+        team.barrier();  // every thread has seen the old count
+        if (team.index == 0) timed_rebuild(p);
+        team.barrier();
+    }
+    const std::size_t n = p.size();
     const ContactRows rows{list_.row_start().data(), list_.partner().data(), &pairs_,
                            history_.data()};
     // Thread t takes the rows of its own range of spheres (team_range, the split of every
     // loop in lib/parallel.hpp), so that its spheres stay in its core's cache. Pairs reaching into
     // a later range leave the partner's force for its owner, who adds it after the barrier.
-    const int threads = n >= default_grain ? thread_count() : 1;
-    deferred_.resize(static_cast<std::size_t>(threads));
-    auto run_range = [&](std::size_t t, std::size_t team) {
-        const auto [first, last] = team_range(n, t, team);
-        std::vector<Deferred>& out = deferred_[t];
-        out.clear();
-        for (std::size_t b = (last + rows_per_block - 1) / rows_per_block;
-             b-- > first / rows_per_block;) {
-            const std::size_t begin = b * rows_per_block;
-            partial_[b] = contact_rows(p, ft, rows, ctx.dt, begin,
-                                       std::min(last, begin + rows_per_block), last, out);
-        }
-        return std::pair{first, last};
-    };
-    if (threads == 1) {
-        run_range(0, 1);
-    } else {
-#pragma omp parallel num_threads(threads)
-        {
-            const auto team = static_cast<std::size_t>(team_size());
-            const auto t = static_cast<std::size_t>(thread_index());
-            const auto [first, last] = run_range(t, team);
-#pragma omp barrier
-            // The terms left for this range, in descending i: the latest range first.
-            for (std::size_t u = t; u-- > 0;)
-                for (const Deferred& d : deferred_[u]) {
-                    const auto j = static_cast<std::size_t>(d.sphere);
-                    if (j < first || j >= last) continue;
-                    ft.force[j] += d.force;
-                    ft.torque[j] += d.torque;
-                }
-        }
+    // Rows in blocks, last block first; the blocks' partial sums are added in block order.
+    const auto [first, last] = team.range(n);
+    std::vector<Deferred>& out = deferred_[team.index];
+    out.clear();
+    for (std::size_t b = (last + rows_per_block - 1) / rows_per_block;
+         b-- > first / rows_per_block;) {
+        const std::size_t begin = b * rows_per_block;
+        partial_[b] = contact_rows(p, ft, rows, ctx.dt, begin,
+                                   std::min(last, begin + rows_per_block), last, out);
     }
+    if (team.size == 1) return;
+    team.barrier();
+    // The terms left for this range, in descending i: the latest range first.
+    for (std::size_t u = team.index; u-- > 0;)
+        for (const Deferred& d : deferred_[u]) {
+            const auto j = static_cast<std::size_t>(d.sphere);
+            if (j < first || j >= last) continue;
+            ft.force[j] += d.force;
+            ft.torque[j] += d.torque;
+        }
+}
+
+TermEnergy SphereContactTerm::finish() {
     SphereContactTerm::Partial sum;
     for (const SphereContactTerm::Partial& x : partial_) sum += x;
     contacts_ = sum.contacts;

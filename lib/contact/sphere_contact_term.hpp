@@ -23,7 +23,7 @@ namespace fiberdem {
 /// (lib/parallel.hpp) takes the rows of its own range of spheres and adds both spheres' forces
 /// at once; a partner in a later range gets its force after a barrier, from its owner, so that
 /// no two threads write one sphere and every sum has the same order on any number of threads.
-class SphereContactTerm final : public ForceTerm {
+class SphereContactTerm final : public TeamForceTerm {
   public:
     /// materials[k]: contact material of material index k. bonds: the bonds whose intact pairs
     /// never collide (may be nullptr; held, not owned). skin [m] > 0. v_impact [m/s]: the
@@ -33,7 +33,11 @@ class SphereContactTerm final : public ForceTerm {
 
     std::string name() const override { return "sphere-sphere contacts (Hertz-Mindlin)"; }
     std::string describe() const override;
-    TermEnergy compute(const Particles& p, ForceTorque& ft, const StepContext& ctx) override;
+    /// Rebuilds the list when it is stale; compute_team rebuilds it when a bond has just broken.
+    void prepare(const Particles& p, const StepContext& ctx) override;
+    void compute_team(const Particles& p, ForceTorque& ft, const StepContext& ctx,
+                      const Team& team) override;
+    TermEnergy finish() override;
     std::vector<TimeStepLimit> time_step_limits(const Particles& p) const override;
     bool centre_of_mass_neutral() const override { return true; }
 
@@ -63,7 +67,11 @@ class SphereContactTerm final : public ForceTerm {
     };
 
   private:
+    static constexpr std::size_t rows_per_block = 128;
     void rebuild(const Particles& p);
+    void timed_rebuild(const Particles& p);
+    /// True when bonds broke since the last build.
+    bool bonds_changed() const;
 
     std::vector<ContactMaterial> materials_;
     HertzMindlinPairTable pairs_;

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "lib/parallel.hpp"
 #include "lib/state/particles.hpp"
 
 namespace fiberdem {
@@ -68,6 +69,36 @@ class ForceTerm {
     /// contacts) or a uniform field (gravity). A scene of only such terms conserves its
     /// internal energy, which the divergence check then watches (Simulation).
     virtual bool centre_of_mass_neutral() const { return false; }
+    /// The term as a TeamForceTerm, or nullptr: Simulation::step runs the terms on one thread
+    /// team per step when every term is one.
+    virtual class TeamForceTerm* team_term() { return nullptr; }
+};
+
+/// A term whose evaluation comes in three parts: prepare() on one thread, compute_team() on
+/// every thread of a team at once, finish() on one thread, which returns the energy. compute()
+/// runs the three with a team of its own; Simulation::step runs the compute_team of all the
+/// terms and the integrator's kick in one team, which saves starting the threads for each.
+/// The same additions happen in the same order either way: the bits do not change.
+///
+/// The rule of the team: compute_team writes the forces of its own thread's spheres only
+/// (Team::range), except between two barriers of the team; it may read any sphere's state
+/// (nothing moves a sphere during the evaluation).
+class TeamForceTerm : public ForceTerm {
+  public:
+    TermEnergy compute(const Particles& p, ForceTorque& ft, const StepContext& ctx) final {
+        prepare(p, ctx);
+        run_team(p.size(), [&](const Team& team) { compute_team(p, ft, ctx, team); });
+        return finish();
+    }
+    TeamForceTerm* team_term() final { return this; }
+
+    /// One thread, before the team: sizes and state the team needs.
+    virtual void prepare(const Particles& p, const StepContext& ctx) = 0;
+    /// Every thread of the team.
+    virtual void compute_team(const Particles& p, ForceTorque& ft, const StepContext& ctx,
+                              const Team& team) = 0;
+    /// One thread, after the team: sums the threads' partial results.
+    virtual TermEnergy finish() = 0;
 };
 
 }  // namespace fiberdem

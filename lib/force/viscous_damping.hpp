@@ -7,18 +7,22 @@
 
 namespace fiberdem {
 
-class ViscousDampingTerm final : public ForceTerm {
+class ViscousDampingTerm final : public TeamForceTerm {
   public:
     explicit ViscousDampingTerm(double c) : c_(c) {}  ///< c [1/s]
     std::string name() const override { return "viscous damping"; }
     std::string describe() const override;
-    TermEnergy compute(const Particles& p, ForceTorque& ft, const StepContext& ctx) override;
+    void prepare(const Particles& p, const StepContext&) override { sums_.prepare(p.size()); }
+    void compute_team(const Particles& p, ForceTorque& ft, const StepContext& ctx,
+                      const Team& team) override;
+    TermEnergy finish() override { return sums_.total(); }
     /// A pure drag under the integrator (dashpots see the predicted velocity) is stable for
     /// dt < 1/c.
     std::vector<TimeStepLimit> time_step_limits(const Particles&) const override;
 
   private:
     double c_;
+    BlockSums<TermEnergy> sums_;
 };
 
 }  // namespace fiberdem

@@ -102,7 +102,13 @@ void VelocityVerlet::kick_drift(Particles& p, ForceTorque& ft, double dt) {
 }
 
 VelocityVerlet::Motion VelocityVerlet::kick(Particles& p, const ForceTorque& ft, double dt) {
-    return parallel_reduce<Motion>(p.size(), [&](std::size_t begin, std::size_t end) {
+    prepare_kick(p);
+    run_team(p.size(), [&](const Team& team) { kick_team(p, ft, dt, team); });
+    return kick_total();
+}
+
+void VelocityVerlet::kick_team(Particles& p, const ForceTorque& ft, double dt, const Team& team) {
+    motion_.compute(p.size(), team, [&](std::size_t begin, std::size_t end) {
         return kick_range(p, ft, dt, inv_mass_.data(), inv_inertia_.data(), v_half_.data(),
                           omega_half_.data(), begin, end);
     });

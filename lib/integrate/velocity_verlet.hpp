@@ -4,6 +4,7 @@
 // kick. Forces are evaluated with the velocities predicted at the new time, v + dt a, so that
 // velocity-dependent forces (dashpots) stay second-order accurate.
 
+#include "lib/parallel.hpp"
 #include "lib/state/particles.hpp"
 
 namespace fiberdem {
@@ -28,6 +29,12 @@ class VelocityVerlet {
     /// Second half kick with the new forces. Returns the kinetic energy and the momentum of the
     /// free spheres in the new state.
     Motion kick(Particles& p, const ForceTorque& ft, double dt);
+    /// kick in three parts, for a thread team that is already running (Simulation::step):
+    /// prepare_kick on one thread, kick_team on every thread of the team (each kicks its own
+    /// spheres, Team::for_blocks), kick_total on one thread. The same bits as kick.
+    void prepare_kick(const Particles& p) { motion_.prepare(p.size()); }
+    void kick_team(Particles& p, const ForceTorque& ft, double dt, const Team& team);
+    Motion kick_total() const { return motion_.total(); }
 
   private:
     /// 1/m and 1/I, cached on first use: masses are constant during a run.
@@ -37,6 +44,7 @@ class VelocityVerlet {
     std::vector<double> inv_inertia_;
     std::vector<Vec3> v_half_;
     std::vector<Vec3> omega_half_;
+    BlockSums<Motion> motion_;
 };
 
 /// Kinetic energy of the free spheres [J].

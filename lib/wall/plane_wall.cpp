@@ -45,25 +45,17 @@ std::string PlaneWallTerm::describe() const {
     return s.str();
 }
 
+PlaneWallTerm::Partial& PlaneWallTerm::Partial::operator+=(const Partial& o) {
+    energy += o.energy;
+    force_on_wall += o.force_on_wall;
+    contacts += o.contacts;
+    return *this;
+}
+
 namespace {
 
-/// What one block of spheres adds up against one wall.
-struct PlanePartial {
-    TermEnergy energy;
-    Vec3 force_on_wall = Vec3::Zero();
-    std::size_t contacts = 0;
-    PlanePartial& operator+=(const PlanePartial& o) {
-        energy += o.energy;
-        force_on_wall += o.force_on_wall;
-        contacts += o.contacts;
-        return *this;
-    }
-};
-
-/// Where the wall is at this step.
-struct PlaneNow {
-    Vec3 point, normal, axis_u, axis_v;
-};
+using PlanePartial = PlaneWallTerm::Partial;
+using PlaneNow = PlaneWallTerm::Now;
 
 /// Spheres [begin, end) against one wall; each sphere writes only its own force. The spheres in
 /// contact take their history from `last` (the previous step's contacts, ascending) and leave
@@ -131,42 +123,59 @@ FIBERDEM_HOT_LOOP PlanePartial plane_block(const PlaneWall& wall, const PlaneNow
 
 }  // namespace
 
-template <bool Bounded>
-TermEnergy PlaneWallTerm::compute_wall(std::size_t w, const Particles& p, ForceTorque& ft,
-                                       const StepContext& ctx) {
-    const PlaneWall& wall = walls_[w];
-    block_.resize((p.size() + parallel_block - 1) / parallel_block);
-    // Where the wall is now.
-    const WallPose pose = wall_pose(wall.motion, ctx.time);
-    PlaneNow at;
-    at.point = pose.to_world(wall.point);
-    at.normal = pose.direction_to_world(wall.normal);
-    at.axis_u = pose.direction_to_world(wall.axis);
-    at.axis_v = at.normal.cross(at.axis_u);
-    const PlanePartial sum =
-        parallel_reduce<PlanePartial>(p.size(), [&](std::size_t begin, std::size_t end) {
-            return plane_block<Bounded>(wall, at, pairs_[w], p, ft, ctx, touching_[w],
-                                        block_[begin / parallel_block], begin, end);
-        });
-    // The new contacts, joined in block order (ascending by sphere). The lists keep their
-    // capacity: no allocation per step once the contacts stop growing.
-    Touching& next = next_[w];
-    next.clear();
-    for (const Touching& b : block_) {
-        next.sphere.insert(next.sphere.end(), b.sphere.begin(), b.sphere.end());
-        next.history.insert(next.history.end(), b.history.begin(), b.history.end());
+void PlaneWallTerm::prepare(const Particles& p, const StepContext& ctx) {
+    const std::size_t blocks = block_count(p.size());
+    now_.resize(walls_.size());
+    block_.resize(walls_.size());
+    sums_.resize(walls_.size());
+    for (std::size_t w = 0; w < walls_.size(); ++w) {
+        // Where the wall is now.
+        const PlaneWall& wall = walls_[w];
+        const WallPose pose = wall_pose(wall.motion, ctx.time);
+        PlaneNow& at = now_[w];
+        at.point = pose.to_world(wall.point);
+        at.normal = pose.direction_to_world(wall.normal);
+        at.axis_u = pose.direction_to_world(wall.axis);
+        at.axis_v = at.normal.cross(at.axis_u);
+        block_[w].resize(blocks);
+        sums_[w].prepare(p.size());
     }
-    std::swap(touching_[w], next);
-    wall_force_[w] = sum.force_on_wall;
-    wall_contacts_[w] = sum.contacts;
-    return sum.energy;
 }
 
-TermEnergy PlaneWallTerm::compute(const Particles& p, ForceTorque& ft, const StepContext& ctx) {
+void PlaneWallTerm::compute_team(const Particles& p, ForceTorque& ft, const StepContext& ctx,
+                                 const Team& team) {
+    for (std::size_t w = 0; w < walls_.size(); ++w) {
+        auto run = [&]<bool Bounded>() {
+            sums_[w].compute(p.size(), team, [&](std::size_t begin, std::size_t end) {
+                return plane_block<Bounded>(walls_[w], now_[w], pairs_[w], p, ft, ctx,
+                                            touching_[w], block_[w][begin / parallel_block],
+                                            begin, end);
+            });
+        };
+        if (walls_[w].bounded())
+            run.template operator()<true>();
+        else
+            run.template operator()<false>();
+    }
+}
+
+TermEnergy PlaneWallTerm::finish() {
     TermEnergy total;
-    for (std::size_t w = 0; w < walls_.size(); ++w)
-        total += walls_[w].bounded() ? compute_wall<true>(w, p, ft, ctx)
-                                     : compute_wall<false>(w, p, ft, ctx);
+    for (std::size_t w = 0; w < walls_.size(); ++w) {
+        // The new contacts, joined in block order (ascending by sphere). The lists keep their
+        // capacity: no allocation per step once the contacts stop growing.
+        Touching& next = next_[w];
+        next.clear();
+        for (const Touching& b : block_[w]) {
+            next.sphere.insert(next.sphere.end(), b.sphere.begin(), b.sphere.end());
+            next.history.insert(next.history.end(), b.history.begin(), b.history.end());
+        }
+        std::swap(touching_[w], next);
+        const PlanePartial sum = sums_[w].total();
+        wall_force_[w] = sum.force_on_wall;
+        wall_contacts_[w] = sum.contacts;
+        total += sum.energy;
+    }
     return total;
 }
 

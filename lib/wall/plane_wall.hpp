@@ -37,7 +37,7 @@ inline PlaneWall rectangle_wall(const Vec3& centre, const Vec3& normal, const Ve
 /// or a clamp of two coordinates (rectangle), plus one Hertz–Mindlin evaluation in contact.
 /// Holds the tangential history of the spheres touching each wall (32 bytes per contact, none
 /// for the spheres away from it); it is dropped when the contact opens.
-class PlaneWallTerm final : public ForceTerm {
+class PlaneWallTerm final : public TeamForceTerm {
   public:
     /// sphere_materials[k] is the contact material of material index k; v_impact [m/s] is the
     /// expected impact speed used for the time-step limits.
@@ -46,7 +46,10 @@ class PlaneWallTerm final : public ForceTerm {
 
     std::string name() const override { return "plane walls (Hertz-Mindlin)"; }
     std::string describe() const override;
-    TermEnergy compute(const Particles& p, ForceTorque& ft, const StepContext& ctx) override;
+    void prepare(const Particles& p, const StepContext& ctx) override;
+    void compute_team(const Particles& p, ForceTorque& ft, const StepContext& ctx,
+                      const Team& team) override;
+    TermEnergy finish() override;
     std::vector<TimeStepLimit> time_step_limits(const Particles& p) const override;
 
     /// Total force of the spheres on wall w at the last evaluation [N].
@@ -65,18 +68,28 @@ class PlaneWallTerm final : public ForceTerm {
         }
     };
 
-  private:
-    template <bool Bounded>
-    TermEnergy compute_wall(std::size_t w, const Particles& p, ForceTorque& ft,
-                            const StepContext& ctx);
+    /// Where a wall is at this step.
+    struct Now {
+        Vec3 point, normal, axis_u, axis_v;
+    };
+    /// What one block of spheres adds up against one wall.
+    struct Partial {
+        TermEnergy energy;
+        Vec3 force_on_wall = Vec3::Zero();
+        std::size_t contacts = 0;
+        Partial& operator+=(const Partial& o);
+    };
 
+  private:
     std::vector<PlaneWall> walls_;
     std::vector<ContactMaterial> sphere_materials_;
     std::vector<std::vector<HertzMindlinPair>> pairs_;  ///< [wall][sphere material]
     double v_impact_;
     std::vector<Touching> touching_;  ///< [wall], from the last evaluation
     std::vector<Touching> next_;      ///< scratch for the next list
-    std::vector<Touching> block_;     ///< scratch: what each block of spheres found
+    std::vector<std::vector<Touching>> block_;  ///< [wall][block]: what each block found
+    std::vector<Now> now_;                      ///< [wall], at this step
+    std::vector<BlockSums<Partial>> sums_;      ///< [wall]
     std::vector<Vec3> wall_force_;
     std::vector<std::size_t> wall_contacts_;
 };
