@@ -124,6 +124,7 @@ class CohesionFiberBondTerm final : public TeamForceTerm {
         accumulate_bond_forces_team<Bending, Damping>(p, bonds_, schedule_, partial_, ft, team);
     }
     TermEnergy finish() override { return chunk_total(partial_); }
+    bool writes_others_spheres() const override { return true; }
 
     std::vector<TimeStepLimit> time_step_limits(const Particles& p) const override {
         return bond_time_step_limits(p, bonds_, Bending);
@@ -142,9 +143,7 @@ void accumulate_bond_forces_team(const Particles& p, Bonds& bonds, const BondSch
                                  std::vector<TermEnergy>& partial, ForceTorque& ft,
                                  const Team& team) {
     const std::size_t n = bonds.size();
-    // A chunk's bonds write spheres of other threads too: no other term may be adding forces
-    // meanwhile, and the colours run one after the other.
-    team.barrier();
+    // A chunk's bonds write spheres of other threads too: the colours run one after the other.
     for (const std::vector<std::uint32_t>& chunks : schedule.colours) {
         const auto [first, last] = team_blocks(chunks.size(), team.index, team.size);
         for (std::size_t k = first; k < last; ++k) {

@@ -18,7 +18,8 @@ TermEnergy accumulate_bond_forces(const Particles& p, Bonds& bonds, const BondSc
                                   std::vector<TermEnergy>& partial, ForceTorque& ft);
 
 /// The same on one thread of a team (every thread of it calls this; TeamForceTerm): partial
-/// must hold schedule.chunks entries; their sum in chunk order is the energy.
+/// must hold schedule.chunks entries; their sum in chunk order is the energy. It writes other
+/// threads' spheres: no other thread may be adding forces when it starts.
 template <bool Bending, bool Damping>
 void accumulate_bond_forces_team(const Particles& p, Bonds& bonds, const BondSchedule& schedule,
                                  std::vector<TermEnergy>& partial, ForceTorque& ft,
