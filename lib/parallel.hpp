@@ -120,7 +120,8 @@ class BlockSums {
 /// threads by team_blocks when n >= grain.
 template <class Body>
 void parallel_blocks(std::size_t n, Body&& body, std::size_t grain = default_grain) {
-    run_team(n, [&](const Team& team) { team.for_blocks(n, body); }, grain);
+    run_team(
+        n, [&](const Team& team) { team.for_blocks(n, body); }, grain);
 }
 
 /// As parallel_blocks, where body(begin, end) returns a partial result of type T (T() is zero,
@@ -129,7 +130,8 @@ template <class T, class Body>
 T parallel_reduce(std::size_t n, Body&& body, std::size_t grain = default_grain) {
     BlockSums<T> sums;
     sums.prepare(n);
-    run_team(n, [&](const Team& team) { sums.compute(n, team, body); }, grain);
+    run_team(
+        n, [&](const Team& team) { sums.compute(n, team, body); }, grain);
     return sums.total();
 }
 

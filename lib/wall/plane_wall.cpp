@@ -147,9 +147,8 @@ void PlaneWallTerm::compute_team(const Particles& p, ForceTorque& ft, const Step
     for (std::size_t w = 0; w < walls_.size(); ++w) {
         auto run = [&]<bool Bounded>() {
             sums_[w].compute(p.size(), team, [&](std::size_t begin, std::size_t end) {
-                return plane_block<Bounded>(walls_[w], now_[w], pairs_[w], p, ft, ctx,
-                                            touching_[w], block_[w][begin / parallel_block],
-                                            begin, end);
+                return plane_block<Bounded>(walls_[w], now_[w], pairs_[w], p, ft, ctx, touching_[w],
+                                            block_[w][begin / parallel_block], begin, end);
             });
         };
         if (walls_[w].bounded())

@@ -85,8 +85,8 @@ class PlaneWallTerm final : public TeamForceTerm {
     std::vector<ContactMaterial> sphere_materials_;
     std::vector<std::vector<HertzMindlinPair>> pairs_;  ///< [wall][sphere material]
     double v_impact_;
-    std::vector<Touching> touching_;  ///< [wall], from the last evaluation
-    std::vector<Touching> next_;      ///< scratch for the next list
+    std::vector<Touching> touching_;            ///< [wall], from the last evaluation
+    std::vector<Touching> next_;                ///< scratch for the next list
     std::vector<std::vector<Touching>> block_;  ///< [wall][block]: what each block found
     std::vector<Now> now_;                      ///< [wall], at this step
     std::vector<BlockSums<Partial>> sums_;      ///< [wall]

@@ -1,0 +1,125 @@
+// One thread team per step (Simulation::step, TeamForceTerm): running every term and the kick in
+// one team makes the same additions in the same order as evaluating the terms one by one, on
+// any number of threads — while bonds break, the neighbour list is rebuilt inside the team and
+// spheres hit each other and the floor.
+
+#include <algorithm>
+#include <catch2/catch.hpp>
+#include <iostream>
+#include <memory>
+#include <vector>
+
+#include "lib/bond/bond_creation.hpp"
+#include "lib/bond/bond_term.hpp"
+#include "lib/contact/sphere_contact_term.hpp"
+#include "lib/force/gravity.hpp"
+#include "lib/parallel.hpp"
+#include "lib/simulation.hpp"
+#include "lib/wall/plane_wall.hpp"
+#include "tests/lib/test_support.hpp"
+
+using namespace fiberdem;
+
+namespace {
+
+constexpr double r = 0.5e-3, s_0 = 1.0e-3;  // [m]
+
+/// A term that is not a TeamForceTerm and adds nothing: with it, Simulation evaluates the
+/// terms one by one, each with a team of its own.
+class NoForce final : public ForceTerm {
+  public:
+    std::string name() const override { return "nothing"; }
+    std::string describe() const override { return "adds no force"; }
+    TermEnergy compute(const Particles&, ForceTorque&, const StepContext&) override { return {}; }
+    std::vector<TimeStepLimit> time_step_limits(const Particles&) const override { return {}; }
+};
+
+/// 60 straight fibers of 20 spheres in 6 crossed layers a few micrometres apart, falling at
+/// 0.5 m/s +- 20 % onto a floor, each sphere jostled by up to 0.05 m/s: bonds stretched past
+/// s_max = 1.02 s_0 (about a quarter of them) break.
+struct Pile {
+    Particles p;
+    Bonds bonds;
+
+    Pile() {
+        test::Random rng(3);
+        const std::vector<FiberMaterial> fm{FiberMaterial{1e7, 0.3, 0.5, 0.5}};
+        for (int f = 0; f < 60; ++f) {
+            const int layer = f / 10, row = f % 10;
+            const double z = r + 0.01e-3 + layer * (2.0 * r + 0.02e-3);
+            const double fall = -0.5 * (1.0 + 0.2 * rng.uniform(-1.0, 1.0));
+            const std::size_t first = p.size();
+            for (int k = 0; k < 20; ++k) {
+                const double along = (k - 9.5) * s_0, across = (row - 4.5) * 1.5e-3;
+                const Vec3 x = layer % 2 == 0 ? Vec3(along, across, z) : Vec3(across, along, z);
+                p.add(x, r, 1000.0, f, 0);
+                p.velocity.back() = Vec3(0.0, 0.0, fall) + rng.vector(0.05);
+            }
+            REQUIRE_FALSE(create_fiber_bonds(p, fm, {first, 20, false, 1.02 * s_0, false}, bonds));
+        }
+    }
+};
+
+struct Outcome {
+    Particles p;
+    std::size_t broken = 0, most_contacts = 0, most_wall_contacts = 0, builds = 0;
+    double total_energy = 0.0;
+};
+
+Outcome run(int threads, bool term_by_term) {
+    set_thread_count(threads);
+    Pile pile;
+    const ContactMaterial m{1e7, 0.3, 0.5, 0.5};
+    std::vector<std::unique_ptr<ForceTerm>> terms;
+    terms.push_back(make_bond_term(pile.bonds, true, true));
+    terms.push_back(std::make_unique<GravityTerm>(Vec3(0.0, 0.0, -9.81)));
+    terms.push_back(std::make_unique<SphereContactTerm>(std::vector<ContactMaterial>{m},
+                                                        &pile.bonds, 0.2e-3, 1.0));
+    auto* contacts = static_cast<SphereContactTerm*>(terms.back().get());
+    terms.push_back(std::make_unique<PlaneWallTerm>(
+        std::vector<PlaneWall>{PlaneWall{Vec3::Zero(), Vec3(0.0, 0.0, 1.0), m}},
+        std::vector<ContactMaterial>{m}, 1.0));
+    auto* floor = static_cast<PlaneWallTerm*>(terms.back().get());
+    if (term_by_term) terms.push_back(std::make_unique<NoForce>());
+    Outcome o;
+    Simulation sim(pile.p, std::move(terms), 1e-6, 0.0);
+    for (int s = 0; s < 400; ++s) {
+        sim.step();
+        o.most_contacts = std::max(o.most_contacts, contacts->contact_count());
+        o.most_wall_contacts = std::max(o.most_wall_contacts, floor->wall_contacts()[0]);
+    }
+    REQUIRE_FALSE(sim.divergence());
+    o.p = pile.p;
+    o.broken = pile.bonds.broken;
+    o.builds = contacts->neighbor_list().builds();
+    o.total_energy = sim.energy().total();
+    return o;
+}
+
+}  // namespace
+
+TEST_CASE("simulation: one thread team per step gives the bits of term-by-term evaluation",
+          "[simulation][threads]") {
+    const int before = thread_count();
+    std::vector<Outcome> runs;
+    for (const int threads : {1, 2, 3}) runs.push_back(run(threads, false));
+    runs.push_back(run(2, true));
+    set_thread_count(before);
+    const Outcome& a = runs[0];
+    std::cout << "[measured] 1,200 spheres, 400 steps: " << a.broken << " bonds broken, up to "
+              << a.most_contacts << " contacts and " << a.most_wall_contacts << " floor contacts, "
+              << a.builds
+              << " list builds: the same bits in one team on 1, 2 and 3 threads and term by term"
+              << "\n";
+    CHECK(a.broken >= 5);
+    CHECK(a.most_contacts >= 20);
+    CHECK(a.most_wall_contacts >= 20);
+    CHECK(a.builds >= 2);
+    for (std::size_t k = 1; k < runs.size(); ++k) {
+        CHECK(runs[k].broken == a.broken);
+        CHECK(runs[k].p.position == a.p.position);
+        CHECK(runs[k].p.velocity == a.p.velocity);
+        CHECK(runs[k].p.angular_velocity == a.p.angular_velocity);
+        CHECK(runs[k].total_energy == a.total_energy);
+    }
+}
