@@ -21,7 +21,7 @@ int thread_count();
 /// Cores the process may run on (the default thread count).
 int available_cores();
 
-/// Starting the threads for a loop costs about 4 us here (a barrier 1.5 us): loops that take
+/// Starting the threads for a loop costs about 3 us here (a barrier 1.4 us): loops that take
 /// less than some tens of microseconds run on one thread. grain: the fewest items worth it.
 inline constexpr std::size_t default_grain = 2 * parallel_block;
 
