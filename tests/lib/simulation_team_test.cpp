@@ -24,16 +24,6 @@ namespace {
 
 constexpr double r = 0.5e-3, s_0 = 1.0e-3;  // [m]
 
-/// A term that is not a TeamForceTerm and adds nothing: with it, Simulation evaluates the
-/// terms one by one, each with a team of its own.
-class NoForce final : public ForceTerm {
-  public:
-    std::string name() const override { return "nothing"; }
-    std::string describe() const override { return "adds no force"; }
-    TermEnergy compute(const Particles&, ForceTorque&, const StepContext&) override { return {}; }
-    std::vector<TimeStepLimit> time_step_limits(const Particles&) const override { return {}; }
-};
-
 /// 60 straight fibers of 20 spheres in 6 crossed layers a few micrometres apart, falling at
 /// 0.5 m/s +- 20 % onto a floor, each sphere jostled by up to 0.05 m/s: bonds stretched past
 /// s_max = 1.02 s_0 (about a quarter of them) break.
@@ -80,7 +70,7 @@ Outcome run(int threads, bool term_by_term) {
         std::vector<PlaneWall>{PlaneWall{Vec3::Zero(), Vec3(0.0, 0.0, 1.0), m}},
         std::vector<ContactMaterial>{m}, 1.0));
     auto* floor = static_cast<PlaneWallTerm*>(terms.back().get());
-    if (term_by_term) terms.push_back(std::make_unique<NoForce>());
+    if (term_by_term) terms.push_back(std::make_unique<test::NoForceTerm>());
     Outcome o;
     Simulation sim(pile.p, std::move(terms), 1e-6, 0.0);
     for (int s = 0; s < 400; ++s) {

@@ -1,17 +1,30 @@
 #pragma once
 // Helpers shared by the lib/ tests: a seeded random source for states, rotations by a world-frame
-// rotation vector, two-sphere bond setups with two different materials, and fiber chains.
+// rotation vector, two-sphere bond setups with two different materials, fiber chains, and a term
+// that adds nothing.
 
 #include <cstdint>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "lib/bond/bond_coefficients.hpp"
 #include "lib/bond/cohesion_fiber_bond.hpp"
+#include "lib/force/force_term.hpp"
 #include "lib/math.hpp"
 #include "lib/state/particles.hpp"
 
 namespace fiberdem::test {
+
+/// A term that adds no force, is not centre-of-mass neutral and is not a TeamForceTerm: with it
+/// a Simulation uses only the lab-frame energy check and evaluates the terms one by one.
+class NoForceTerm final : public ForceTerm {
+  public:
+    std::string name() const override { return "nothing"; }
+    std::string describe() const override { return "adds no force"; }
+    TermEnergy compute(const Particles&, ForceTorque&, const StepContext&) override { return {}; }
+    std::vector<TimeStepLimit> time_step_limits(const Particles&) const override { return {}; }
+};
 
 /// Seeded random numbers; every test uses a fixed seed so that a failure reproduces.
 class Random {

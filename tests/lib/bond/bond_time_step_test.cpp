@@ -160,20 +160,6 @@ TEST_CASE("bond time step: below the estimate a run stays bounded, at 3x critica
     CHECK_FALSE(unstable->empty());
 }
 
-namespace {
-
-/// A term that adds nothing but is not centre-of-mass neutral: with it the Simulation can only
-/// use the lab-frame energy check.
-class NothingExternal final : public ForceTerm {
-  public:
-    std::string name() const override { return "nothing"; }
-    std::string describe() const override { return "no force"; }
-    TermEnergy compute(const Particles&, ForceTorque&, const StepContext&) override { return {}; }
-    std::vector<TimeStepLimit> time_step_limits(const Particles&) const override { return {}; }
-};
-
-}  // namespace
-
 TEST_CASE("divergence check: an unstable pair falling fast is caught as early as one at rest",
           "[bond][divergence]") {
     // Uniform gravity and a common velocity change nothing in the motion relative to the centre
@@ -196,7 +182,7 @@ TEST_CASE("divergence check: an unstable pair falling fast is caught as early as
         std::vector<std::unique_ptr<ForceTerm>> terms;
         terms.push_back(make_bond_term(b.bonds, true, false));
         terms.push_back(std::make_unique<GravityTerm>(g));
-        if (lab_only) terms.push_back(std::make_unique<NothingExternal>());
+        if (lab_only) terms.push_back(std::make_unique<test::NoForceTerm>());
         Simulation sim(b.p, std::move(terms), dt, 0.0);
         int n = 0;
         while (!sim.divergence() && n < 100000) {
