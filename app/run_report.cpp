@@ -209,6 +209,8 @@ nlohmann::json performance_json(const Simulation& sim, const Model& model, const
                       {"integration", prof.integration_seconds},
                       {"output", output_seconds},
                       {"other", other}};
+    // Only a team of several threads waits; a run of one thread has no entry.
+    if (prof.thread_wait_seconds.size() > 1) j["thread_wait_s"] = prof.thread_wait_seconds;
     if (bond_updates > 0) j["ns_per_bond_update"] = 1e9 * bonds / bond_updates;
     if (contact_updates > 0) j["ns_per_contact"] = 1e9 * spheres / contact_updates;
     if (wall_contact_updates > 0) j["ns_per_wall_contact"] = 1e9 * walls / wall_contact_updates;
@@ -229,6 +231,20 @@ void print_profile(std::ostream& os, const nlohmann::json& perf) {
             os << "  " << fmt(perf["ns_per_bond_update"].get<double>()) << " ns per bond update";
         if (part == "contacts" && perf.contains("ns_per_contact"))
             os << "  " << fmt(perf["ns_per_contact"].get<double>()) << " ns per contact";
+        os << "\n";
+    }
+    if (perf.contains("thread_wait_s")) {
+        // The team's imbalance: how long each thread waited for the others at the barriers of
+        // the force team (bonds, contacts, before and after the kick).
+        os << "  threads waited   ";
+        const auto& waits = perf["thread_wait_s"];
+        for (std::size_t t = 0; t < waits.size(); ++t) {
+            const double x = waits[t].get<double>();
+            char part[96];
+            std::snprintf(part, sizeof part, "%s thread %zu %.4f s (%.1f %%)", t > 0 ? "," : "", t,
+                          x, loop > 0 ? 100.0 * x / loop : 0.0);
+            os << part;
+        }
         os << "\n";
     }
 }

@@ -59,6 +59,8 @@ inline std::size_t block_count(std::size_t n) { return (n + parallel_block - 1) 
 struct Team {
     std::size_t index = 0;  ///< this thread: 0 ... size - 1
     std::size_t size = 1;
+    /// When set (profiling): barrier() adds the seconds this thread waits in it here.
+    double* waited = nullptr;
 
     /// This thread's items of [0, n): team_range.
     std::pair<std::size_t, std::size_t> range(std::size_t n) const {

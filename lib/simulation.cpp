@@ -103,7 +103,12 @@ TermEnergy Simulation::evaluate_forces_and_kick(VelocityVerlet::Motion& motion) 
         lap(term_seconds[k]);
     }
     integrator_.prepare_kick(p_);
-    run_team(n, [&](const Team& team) {
+    std::vector<double>& waits = profile_.thread_wait_seconds;
+    if (profiling_ && waits.size() < static_cast<std::size_t>(thread_count()))
+        waits.resize(static_cast<std::size_t>(thread_count()), 0.0);
+    run_team(n, [&](const Team& shared) {
+        Team team = shared;
+        if (profiling_ && team.size > 1) team.waited = &waits[team.index];
         for (std::size_t k = 0; k < k_end; ++k) {
             if (k > 0 && team_terms_[k]->writes_others_spheres()) team.barrier();
             team_terms_[k]->compute_team(p_, ft_, ctx, team);
@@ -111,6 +116,8 @@ TermEnergy Simulation::evaluate_forces_and_kick(VelocityVerlet::Motion& motion) 
         }
         team.barrier();  // every sphere's forces are complete
         integrator_.kick_team(p_, ft_, dt_, team);
+        // Profiling: the wait for the last thread to finish counts as the team's too.
+        if (team.waited != nullptr) team.barrier();
         if (team.index == 0) lap(profile_.integration_seconds);
     });
     TermEnergy sum;

@@ -58,6 +58,9 @@ class Simulation {
     struct Profile {
         std::vector<double> term_seconds;  ///< per term, in the order of terms()
         double integration_seconds = 0.0;  ///< kicks and drift (the drift zeroes the forces)
+        /// Per thread of the force team: seconds spent waiting for the others at its barriers
+        /// (the team's imbalance; empty until a team of more than one thread has run).
+        std::vector<double> thread_wait_seconds;
     };
     void enable_profile() {
         profiling_ = true;

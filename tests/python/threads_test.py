@@ -3,8 +3,10 @@
 that every parallel loop really runs on threads) for 600 steps, long enough for fibers to hit the
 floor and each other, gives byte-identical particle and bond series and energy balance on 1, 2
 and 3 threads. The run must have had sphere-sphere and wall contacts, or it would not test the
-contact passes."""
+contact passes. With --profile, run.json reports each thread's wait at the team's barriers: one
+entry per thread, each between 0 and the loop time (and none on one thread)."""
 
+import json
 import shutil
 import subprocess
 from pathlib import Path
@@ -22,12 +24,22 @@ def test(exe, source):
         for threads in (1, 2, 3):
             out = tmp / f"out{threads}"
             code, _, err = run(exe, "run", tmp / "scene.toml", "--out", out, "--steps", 600,
-                               "--threads", threads, "--quiet")
+                               "--threads", threads, "--quiet", "--profile")
             check(code == 0, f"{threads} threads: exit {code}: {err[-400:]}")
             outputs[threads] = out
         rows = read_csv(outputs[1] / "energy.csv")
         check(rows[-1]["contacts"] > 0, f"no sphere-sphere contact at the end: {rows[-1]}")
         check(rows[-1]["wall_contacts"] > 0, f"no wall contact at the end: {rows[-1]}")
+        for threads, out in outputs.items():
+            perf = json.loads((out / "run.json").read_text())["performance"]
+            waits = perf.get("thread_wait_s")
+            if threads == 1:
+                check(waits is None, f"1 thread reports waits: {waits}")
+                continue
+            check(waits is not None and len(waits) == threads,
+                  f"{threads} threads: thread_wait_s = {waits}")
+            check(all(0.0 <= w <= perf["loop_s"] for w in waits),
+                  f"{threads} threads: waits {waits} outside [0, {perf['loop_s']}] s")
         compared = 0
         for f in sorted(outputs[1].iterdir()):
             if f.name == "run.json":  # timings
