@@ -29,6 +29,9 @@ inline constexpr std::size_t default_grain = 2 * parallel_block;
 int thread_index();
 int team_size();
 
+/// Blocks of parallel_block items in [0, n).
+inline std::size_t block_count(std::size_t n) { return (n + parallel_block - 1) / parallel_block; }
+
 /// The blocks [first, last) of `blocks` that thread t of a team of `team` takes: contiguous,
 /// the first blocks % team threads one block more. Every loop of the step splits the spheres
 /// this way, so that a thread finds the spheres it works on in its own core's cache.
@@ -43,15 +46,12 @@ inline std::pair<std::size_t, std::size_t> team_blocks(std::size_t blocks, std::
 /// blocks of parallel_block).
 inline std::pair<std::size_t, std::size_t> team_range(std::size_t n, std::size_t t,
                                                       std::size_t team) {
-    const auto [first, last] = team_blocks((n + parallel_block - 1) / parallel_block, t, team);
+    const auto [first, last] = team_blocks(block_count(n), t, team);
     const auto at = [n](std::size_t block) {
         return block * parallel_block < n ? block * parallel_block : n;
     };
     return {at(first), at(last)};
 }
-
-/// Blocks of parallel_block items in [0, n).
-inline std::size_t block_count(std::size_t n) { return (n + parallel_block - 1) / parallel_block; }
 
 /// One thread of a team that runs a whole evaluation at once (ForceTerm::team_term,
 /// Simulation::step): code that takes a Team runs on every thread of the team, each thread on

@@ -93,7 +93,7 @@ void NeighborList::build(const Particles& p, const PairExclusions& exclusions) {
     // Pairs: each sphere scans the 27 cells around its own for partners j > i. Blocks of spheres
     // run on the threads, each into a list of its own; the lists are joined in block order, so
     // the result is the one-thread list.
-    const std::size_t blocks = (n + parallel_block - 1) / parallel_block;
+    const std::size_t blocks = block_count(n);
     std::vector<std::vector<std::int32_t>> block_partners(blocks);
     parallel_blocks(n, [&](std::size_t begin, std::size_t end) {
         std::vector<std::int32_t>& out = block_partners[begin / parallel_block];

@@ -145,7 +145,8 @@ bool SphereContactTerm::bonds_changed() const {
 
 void SphereContactTerm::prepare(const Particles& p, const StepContext&) {
     if (bonds_changed() || list_.stale(p)) timed_rebuild(p);
-    partial_.assign((p.size() + rows_per_block - 1) / rows_per_block, SphereContactTerm::Partial{});
+    // Every block is written by the thread whose range holds it (ranges are whole blocks).
+    partial_.resize((p.size() + rows_per_block - 1) / rows_per_block);
     deferred_.resize(static_cast<std::size_t>(std::max(1, thread_count())));
 }
 
