@@ -6,7 +6,10 @@
 
 namespace fiberdem {
 
-void set_thread_count(int threads) { omp_set_num_threads(threads < 1 ? 1 : threads); }
+void set_thread_count(int threads) {
+    omp_set_dynamic(0);  // every team has exactly this many threads (the bonds' schedule)
+    omp_set_num_threads(threads < 1 ? 1 : threads);
+}
 
 int thread_count() { return omp_get_max_threads(); }
 

@@ -79,11 +79,16 @@ struct Team {
     void barrier() const;
 };
 
-/// Runs body(team) on every thread of a team of thread_count() threads when n >= grain, else
-/// body(Team{}) on the calling thread.
+/// The size of the team run_team(n, ..., grain) runs: thread_count(), or 1 when n < grain.
+inline std::size_t team_size_for(std::size_t n, std::size_t grain = default_grain) {
+    return n < grain ? 1 : static_cast<std::size_t>(thread_count());
+}
+
+/// Runs body(team) on every thread of a team of team_size_for(n, grain) threads, or
+/// body(Team{}) on the calling thread when that is one.
 template <class Body>
 void run_team(std::size_t n, Body&& body, std::size_t grain = default_grain) {
-    if (n < grain || thread_count() == 1) {
+    if (team_size_for(n, grain) == 1) {
         body(Team{});
         return;
     }

@@ -110,7 +110,6 @@ TermEnergy Simulation::evaluate_forces_and_kick(VelocityVerlet::Motion& motion) 
         Team team = shared;
         if (profiling_ && team.size > 1) team.waited = &waits[team.index];
         for (std::size_t k = 0; k < k_end; ++k) {
-            if (k > 0 && team_terms_[k]->writes_others_spheres()) team.barrier();
             team_terms_[k]->compute_team(p_, ft_, ctx, team);
             if (team.index == 0) lap(term_seconds[k]);
         }

@@ -1,39 +1,38 @@
 #include "lib/bond/bond_schedule.hpp"
 
 #include <algorithm>
-#include <limits>
-#include <numeric>
+
+#include "lib/parallel.hpp"
 
 namespace fiberdem {
 
-BondSchedule BondSchedule::of(const Bonds& bonds) {
+BondSchedule BondSchedule::of(const Bonds& bonds, std::size_t spheres, std::size_t team) {
     BondSchedule s;
-    const std::size_t n = bonds.size();
-    s.chunks = (n + chunk_size - 1) / chunk_size;
-    std::vector<std::int32_t> lo(s.chunks, std::numeric_limits<std::int32_t>::max());
-    std::vector<std::int32_t> hi(s.chunks, -1);
-    for (std::size_t b = 0; b < n; ++b) {
-        const std::size_t c = b / chunk_size;
-        lo[c] = std::min({lo[c], bonds.i[b], bonds.j[b]});
-        hi[c] = std::max({hi[c], bonds.i[b], bonds.j[b]});
-    }
-    // By ascending start, each chunk takes the first colour whose chunks all end before it starts.
-    std::vector<std::uint32_t> by_start(s.chunks);
-    std::iota(by_start.begin(), by_start.end(), 0u);
-    std::stable_sort(by_start.begin(), by_start.end(),
-                     [&](std::uint32_t a, std::uint32_t b) { return lo[a] < lo[b]; });
-    std::vector<std::int32_t> colour_end;  // largest sphere index of each colour so far
-    for (const std::uint32_t c : by_start) {
-        std::size_t k = 0;
-        while (k < colour_end.size() && colour_end[k] >= lo[c]) ++k;
-        if (k == colour_end.size()) {
-            colour_end.push_back(-1);
-            s.colours.emplace_back();
+    s.spheres = spheres;
+    s.team = std::max<std::size_t>(team, 1);
+    s.runs.resize(s.team);
+    std::vector<std::size_t> range_end(s.team);
+    for (std::size_t t = 0; t < s.team; ++t) range_end[t] = team_range(spheres, t, s.team).second;
+    const auto owner = [&](std::int32_t sphere) {
+        return static_cast<std::size_t>(
+            std::upper_bound(range_end.begin(), range_end.end(), static_cast<std::size_t>(sphere)) -
+            range_end.begin());
+    };
+    // Groups come in ascending order: a group extends the thread's last run or starts one.
+    const auto add = [&](std::size_t t, std::uint32_t g) {
+        auto& r = s.runs[t];
+        if (!r.empty() && r.back().second > g) return;  // in already
+        if (!r.empty() && r.back().second == g) {
+            r.back().second = g + 1;
+        } else {
+            r.emplace_back(g, g + 1);
         }
-        colour_end[k] = std::max(colour_end[k], hi[c]);
-        s.colours[k].push_back(c);
+    };
+    for (std::size_t b = 0; b < bonds.size(); ++b) {
+        const auto g = static_cast<std::uint32_t>(b / group);
+        add(owner(bonds.i[b]), g);
+        add(owner(bonds.j[b]), g);
     }
-    for (auto& chunks : s.colours) std::sort(chunks.begin(), chunks.end());
     return s;
 }
 

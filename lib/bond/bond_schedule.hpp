@@ -1,11 +1,13 @@
 #pragma once
-// The order in which threads evaluate bonds. Bonds are cut into chunks of a fixed number of
-// consecutive bonds; chunks whose spheres overlap get different colours. A thread takes whole
-// chunks of one colour at a time and adds forces straight into the spheres, with no lock and no
-// buffer, and every sphere receives its bonds' forces in the same order on any number of threads
-// (colour by colour, bond by bond): the sums are bitwise independent of the thread count.
+// Which bonds each thread of a team evaluates. Thread t evaluates every bond that touches one
+// of its own spheres (team_range) and adds only its own spheres' parts: a bond whose two spheres
+// lie in two threads' ranges is evaluated by both, and each adds its half. No thread writes
+// another's sphere, so the bonds need no barrier, lock or buffer, and every sphere receives its
+// bonds' forces bond by bond in bond order on any number of threads: the sums are bitwise
+// independent of the thread count (docs/performance.md).
 
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "lib/state/bonds.hpp"
@@ -13,15 +15,19 @@
 namespace fiberdem {
 
 struct BondSchedule {
-    /// Bonds per chunk: a fiber chain of N bonds gives N/chunk_size chunks in two colours.
-    static constexpr std::size_t chunk_size = 128;
+    /// Bonds are evaluated in groups of this many consecutive bonds (group g: bonds 4g ... 4g+3),
+    /// one Lanes evaluation each: a group is evaluated the same way whichever thread does it, so
+    /// a bond shared by two threads gives both the same bits.
+    static constexpr std::size_t group = 4;
 
-    std::size_t chunks = 0;                           ///< ceil(bonds / chunk_size)
-    std::vector<std::vector<std::uint32_t>> colours;  ///< chunk indices of each colour, ascending
+    std::size_t spheres = 0;  ///< the sphere count the ranges were made for
+    std::size_t team = 0;     ///< the team size they were made for
+    /// Per thread: ascending, disjoint runs [first, last) of the groups that hold a bond with a
+    /// sphere in the thread's range. Fibers stored in sphere order give one run per thread.
+    std::vector<std::vector<std::pair<std::uint32_t, std::uint32_t>>> runs;
 
-    /// Greedy interval colouring of the chunks' sphere-index ranges (optimal for intervals):
-    /// two colours for fibers stored in sphere order, more where a bond reaches far (rings).
-    static BondSchedule of(const Bonds& bonds);
+    /// O(bonds + team).
+    static BondSchedule of(const Bonds& bonds, std::size_t spheres, std::size_t team);
 };
 
 }  // namespace fiberdem

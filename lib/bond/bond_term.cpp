@@ -17,46 +17,93 @@ namespace {
                     p.orientation[i], p.orientation[j]};
 }
 
-/// One bond's forces into the two spheres.
-[[gnu::always_inline]] inline void scatter(ForceTorque& ft, std::int32_t i, std::int32_t j,
-                                           const Vec3& force_on_j, const Vec3& torque_on_i,
-                                           const Vec3& torque_on_j) {
-    ft.force[j] += force_on_j;
-    ft.force[i] -= force_on_j;
-    ft.torque[i] += torque_on_i;
-    ft.torque[j] += torque_on_j;
-}
+/// The spheres [first, first + count) of one thread: the only ones whose forces it adds.
+struct OwnSpheres {
+    std::uint32_t first = 0, count = 0;
+    bool holds(std::int32_t sphere) const {
+        return static_cast<std::uint32_t>(sphere) - first < count;  // unsigned: one compare
+    }
+};
 
-/// Bonds [begin, end) in order, forces added straight into ft. Runs of four intact bonds of one
-/// kind are evaluated together in Lanes (one SIMD instruction per four bonds' operation); the
-/// forces are still added bond by bond, in bond order, so the sums do not depend on the grouping
-/// beyond the fixed lane arithmetic.
+/// One bond's result, as far as it concerns the thread's own spheres: their forces and
+/// torques; the energy and a break when the lower sphere is its own (the bond's owner).
+class BondSink {
+  public:
+    BondSink(const Bonds& bonds, ForceTorque& ft, OwnSpheres own, BondPartials& out,
+             std::vector<std::uint32_t>& broken)
+        : bonds_(bonds), ft_(ft), own_(own), out_(out), broken_(broken) {}
+    BondSink(const BondSink&) = delete;
+    ~BondSink() { store(); }
+
+    [[gnu::always_inline]] void add(std::size_t b, const Vec3& force_on_j, const Vec3& torque_on_i,
+                                    const Vec3& torque_on_j, double energy, double dissipation) {
+        const std::int32_t i = bonds_.i[b], j = bonds_.j[b];
+        if (own_.holds(i)) {
+            ft_.force[i] -= force_on_j;
+            ft_.torque[i] += torque_on_i;
+        }
+        if (own_.holds(j)) {
+            ft_.force[j] += force_on_j;
+            ft_.torque[j] += torque_on_j;
+        }
+        const std::int32_t lo = i < j ? i : j;
+        if (!own_.holds(lo)) return;
+        // The block's running sum stays in a register while its bonds follow one another; it is
+        // the same sum, bond by bond in bond order, as adding into out.energy each time.
+        const std::size_t k = static_cast<std::size_t>(lo) / parallel_block;
+        if (k != block_) {
+            store();
+            block_ = k;
+            sum_ = out_.energy[k];
+        }
+        sum_.potential += energy;
+        sum_.dissipation += dissipation;
+    }
+    void breaks(std::size_t b) const {
+        const std::int32_t lo = std::min(bonds_.i[b], bonds_.j[b]);
+        if (own_.holds(lo)) broken_.push_back(static_cast<std::uint32_t>(b));
+    }
+
+  private:
+    void store() {
+        if (block_ != none) out_.energy[block_] = sum_;
+    }
+    static constexpr std::size_t none = ~std::size_t{0};
+    const Bonds& bonds_;
+    ForceTorque& ft_;
+    OwnSpheres own_;
+    BondPartials& out_;
+    std::vector<std::uint32_t>& broken_;
+    std::size_t block_ = none;
+    TermEnergy sum_;
+};
+
+/// The groups [g_begin, g_end) of BondSchedule::group bonds, in order. A group of four intact
+/// bonds of one kind is evaluated in Lanes (one SIMD instruction per four bonds' operation),
+/// any other bond by the scalar kernel; which, depends on the bonds only, so that every thread
+/// that evaluates a bond gets the same bits. The results go bond by bond, in bond order, to
+/// the sink. Bonds are only read: one that breaks is reported to the sink and marked after
+/// the team (BondPartials::apply_breaks).
 template <bool Bending, bool Damping>
-FIBERDEM_HOT_LOOP TermEnergy bond_chunk(const Particles& p, Bonds& bonds, ForceTorque& ft,
-                                        std::size_t begin, std::size_t end) {
-    TermEnergy total;
+FIBERDEM_HOT_LOOP void bond_groups(const Particles& p, const Bonds& bonds, std::size_t g_begin,
+                                   std::size_t g_end, BondSink& sink) {
     auto one = [&](std::size_t b) {
         if (!bonds.intact[b]) return;
-        const std::int32_t i = bonds.i[b];
-        const std::int32_t j = bonds.j[b];
-        const BondResult r =
-            evaluate<Bending, Damping, false>(bonds.coeff(b), bonds.rest(b), gather(p, i, j));
-        if (r.broken) {
-            bonds.mark_broken(b);
-            return;
-        }
-        scatter(ft, i, j, r.force_on_j, r.torque_on_i, r.torque_on_j);
-        total.potential += r.energy;
-        total.dissipation += r.dissipation;
+        const BondResult r = evaluate<Bending, Damping, false>(bonds.coeff(b), bonds.rest(b),
+                                                               gather(p, bonds.i[b], bonds.j[b]));
+        if (r.broken) return sink.breaks(b);
+        sink.add(b, r.force_on_j, r.torque_on_i, r.torque_on_j, r.energy, r.dissipation);
     };
     constexpr int W = Lanes::width;
-    std::size_t b = begin;
-    for (; b + W <= end; b += W) {
-        bool same = true;
-        for (int k = 0; k < W; ++k)
-            same = same && bonds.intact[b + k] && bonds.kind[b + k] == bonds.kind[b];
+    static_assert(W == BondSchedule::group);
+    const std::size_t n = bonds.size();
+    for (std::size_t g = g_begin; g < g_end; ++g) {
+        const std::size_t b = g * W;
+        bool same = b + W <= n;
+        for (int k = 0; same && k < W; ++k)
+            same = bonds.intact[b + k] && bonds.kind[b + k] == bonds.kind[b];
         if (!same) {
-            for (int k = 0; k < W; ++k) one(b + k);
+            for (std::size_t k = b; k < std::min(n, b + W); ++k) one(k);
             continue;
         }
         const std::int32_t* i = &bonds.i[b];
@@ -80,31 +127,19 @@ FIBERDEM_HOT_LOOP TermEnergy bond_chunk(const Particles& p, Bonds& bonds, ForceT
         const BondResultOf<Lanes> r = evaluate<Bending, Damping, false>(c, rest, e);
         for (int k = 0; k < W; ++k) {
             if (r.length[k] > c.s_max) {
-                bonds.mark_broken(b + k);
+                sink.breaks(b + k);
                 continue;
             }
-            scatter(ft, bonds.i[b + k], bonds.j[b + k], lane(r.force_on_j, k),
-                    lane(r.torque_on_i, k), lane(r.torque_on_j, k));
-            total.potential += r.energy[k];
-            total.dissipation += r.dissipation[k];
+            sink.add(b + k, lane(r.force_on_j, k), lane(r.torque_on_i, k), lane(r.torque_on_j, k),
+                     r.energy[k], r.dissipation[k]);
         }
     }
-    for (; b < end; ++b) one(b);
-    return total;
-}
-
-/// The chunks' energies in chunk order, not thread order: independent of the thread count.
-TermEnergy chunk_total(const std::vector<TermEnergy>& partial) {
-    TermEnergy total;
-    for (const TermEnergy& e : partial) total += e;
-    return total;
 }
 
 template <bool Bending, bool Damping>
 class CohesionFiberBondTerm final : public TeamForceTerm {
   public:
-    explicit CohesionFiberBondTerm(Bonds& bonds)
-        : bonds_(bonds), schedule_(BondSchedule::of(bonds)), partial_(schedule_.chunks) {}
+    explicit CohesionFiberBondTerm(Bonds& bonds) : bonds_(bonds) {}
 
     std::string name() const override { return "cohesion fiber bonds"; }
     bool centre_of_mass_neutral() const override { return true; }
@@ -116,15 +151,20 @@ class CohesionFiberBondTerm final : public TeamForceTerm {
         return s.str();
     }
 
-    void prepare(const Particles&, const StepContext&) override {
-        partial_.resize(schedule_.chunks);
+    void prepare(const Particles& p, const StepContext&) override {
+        const std::size_t team = team_size_for(p.size());
+        if (schedule_.spheres != p.size() || schedule_.team != team)
+            schedule_ = BondSchedule::of(bonds_, p.size(), team);
+        partials_.prepare(p.size(), team);
     }
     void compute_team(const Particles& p, ForceTorque& ft, const StepContext&,
                       const Team& team) override {
-        accumulate_bond_forces_team<Bending, Damping>(p, bonds_, schedule_, partial_, ft, team);
+        accumulate_bond_forces_team<Bending, Damping>(p, bonds_, schedule_, partials_, ft, team);
     }
-    TermEnergy finish() override { return chunk_total(partial_); }
-    bool writes_others_spheres() const override { return true; }
+    TermEnergy finish() override {
+        partials_.apply_breaks(bonds_);
+        return partials_.total();
+    }
 
     std::vector<TimeStepLimit> time_step_limits(const Particles& p) const override {
         return bond_time_step_limits(p, bonds_, Bending);
@@ -133,43 +173,58 @@ class CohesionFiberBondTerm final : public TeamForceTerm {
   private:
     Bonds& bonds_;
     BondSchedule schedule_;
-    std::vector<TermEnergy> partial_;
+    BondPartials partials_;
 };
 
 }  // namespace
 
-template <bool Bending, bool Damping>
-void accumulate_bond_forces_team(const Particles& p, Bonds& bonds, const BondSchedule& schedule,
-                                 std::vector<TermEnergy>& partial, ForceTorque& ft,
-                                 const Team& team) {
-    const std::size_t n = bonds.size();
-    // A chunk's bonds write spheres of other threads too: the colours run one after the other.
-    for (const std::vector<std::uint32_t>& chunks : schedule.colours) {
-        const auto [first, last] = team_blocks(chunks.size(), team.index, team.size);
-        for (std::size_t k = first; k < last; ++k) {
-            const std::size_t c = chunks[k];
-            const std::size_t begin = c * BondSchedule::chunk_size;
-            partial[c] = bond_chunk<Bending, Damping>(
-                p, bonds, ft, begin, std::min(n, begin + BondSchedule::chunk_size));
-        }
-        team.barrier();
+void BondPartials::prepare(std::size_t spheres, std::size_t team) {
+    energy.assign(block_count(spheres), TermEnergy{});
+    broken.resize(std::max<std::size_t>(team, 1));
+    for (auto& b : broken) b.clear();
+}
+
+TermEnergy BondPartials::total() const {
+    TermEnergy sum;
+    for (const TermEnergy& e : energy) sum += e;
+    return sum;
+}
+
+void BondPartials::apply_breaks(Bonds& bonds) {
+    for (auto& list : broken) {
+        for (const std::uint32_t b : list) bonds.mark_broken(b);
+        list.clear();
     }
 }
 
 template <bool Bending, bool Damping>
-TermEnergy accumulate_bond_forces(const Particles& p, Bonds& bonds, const BondSchedule& schedule,
-                                  std::vector<TermEnergy>& partial, ForceTorque& ft) {
-    partial.resize(schedule.chunks);
-    run_team(bonds.size(), [&](const Team& team) {
-        accumulate_bond_forces_team<Bending, Damping>(p, bonds, schedule, partial, ft, team);
-    });
-    return chunk_total(partial);
+void accumulate_bond_forces_team(const Particles& p, const Bonds& bonds,
+                                 const BondSchedule& schedule, BondPartials& out, ForceTorque& ft,
+                                 const Team& team) {
+    const auto [first, last] = team.range(p.size());
+    // A team of another size than the schedule's (OMP_DYNAMIC): this thread's runs of its own.
+    const bool fits = schedule.team == team.size && schedule.spheres == p.size();
+    const BondSchedule own = fits ? BondSchedule{} : BondSchedule::of(bonds, p.size(), team.size);
+    const auto& runs = (fits ? schedule : own).runs[team.index];
+    BondSink sink(
+        bonds, ft,
+        OwnSpheres{static_cast<std::uint32_t>(first), static_cast<std::uint32_t>(last - first)},
+        out, out.broken[team.index]);
+    for (const auto& [g_begin, g_end] : runs)
+        bond_groups<Bending, Damping>(p, bonds, g_begin, g_end, sink);
 }
 
 template <bool Bending, bool Damping>
 TermEnergy accumulate_bond_forces(const Particles& p, Bonds& bonds, ForceTorque& ft) {
-    std::vector<TermEnergy> partial;
-    return accumulate_bond_forces<Bending, Damping>(p, bonds, BondSchedule::of(bonds), partial, ft);
+    const std::size_t team = team_size_for(p.size());
+    const BondSchedule schedule = BondSchedule::of(bonds, p.size(), team);
+    BondPartials out;
+    out.prepare(p.size(), team);
+    run_team(p.size(), [&](const Team& t) {
+        accumulate_bond_forces_team<Bending, Damping>(p, bonds, schedule, out, ft, t);
+    });
+    out.apply_breaks(bonds);
+    return out.total();
 }
 
 template TermEnergy accumulate_bond_forces<false, false>(const Particles&, Bonds&, ForceTorque&);

@@ -1,7 +1,9 @@
 #pragma once
 // The loop over bonds: gathers the two ends, calls evaluate, scatters forces and torques.
 
+#include <cstdint>
 #include <memory>
+#include <vector>
 
 #include "lib/bond/bond_schedule.hpp"
 #include "lib/force/force_term.hpp"
@@ -9,22 +11,34 @@
 
 namespace fiberdem {
 
-/// Adds every intact bond's forces into ft and marks bonds that break (s > s_max) as broken,
-/// on the threads of lib/parallel.hpp in the order of the schedule. partial: scratch, one entry
-/// per chunk. Cost per bond: one evaluate (about 250 flops with bending and damping), 2 gathers,
-/// 2 scatters.
-template <bool Bending, bool Damping>
-TermEnergy accumulate_bond_forces(const Particles& p, Bonds& bonds, const BondSchedule& schedule,
-                                  std::vector<TermEnergy>& partial, ForceTorque& ft);
+/// What the threads of a team leave for after it: the bond energy per block of
+/// parallel_block spheres (a bond counts in the block of its lower sphere), added in block
+/// order, and per thread the bonds that broke (s > s_max), marked only after the team, so that
+/// every thread reads the same intact flags during it.
+struct BondPartials {
+    std::vector<TermEnergy> energy;
+    std::vector<std::vector<std::uint32_t>> broken;
 
-/// The same on one thread of a team (every thread of it calls this; TeamForceTerm): partial
-/// must hold schedule.chunks entries; their sum in chunk order is the energy. It writes other
-/// threads' spheres: no other thread may be adding forces when it starts.
+    /// Before the team: zeroes the sums for `spheres` spheres and a team of `team`.
+    void prepare(std::size_t spheres, std::size_t team);
+    /// After the team: the energy, in block order.
+    TermEnergy total() const;
+    /// After the team: marks the bonds that broke in it.
+    void apply_breaks(Bonds& bonds);
+};
+
+/// One thread of a team (every thread of it calls this; TeamForceTerm): the bonds that
+/// touch its spheres (schedule, made for this team size and sphere count), with only its own
+/// spheres' forces added into ft. Reads the bonds only. Cost per bond: one evaluate (about
+/// 250 flops with bending and damping), 2 gathers, 2 scatters; twice for the few bonds across
+/// two threads' ranges.
 template <bool Bending, bool Damping>
-void accumulate_bond_forces_team(const Particles& p, Bonds& bonds, const BondSchedule& schedule,
-                                 std::vector<TermEnergy>& partial, ForceTorque& ft,
+void accumulate_bond_forces_team(const Particles& p, const Bonds& bonds,
+                                 const BondSchedule& schedule, BondPartials& out, ForceTorque& ft,
                                  const Team& team);
-/// As above with a schedule made for this call (tests, one-off evaluations).
+
+/// Adds every intact bond's forces into ft and marks the bonds that break as broken, on the
+/// threads of lib/parallel.hpp (tests, one-off evaluations). Returns the energy.
 template <bool Bending, bool Damping>
 TermEnergy accumulate_bond_forces(const Particles& p, Bonds& bonds, ForceTorque& ft);
 

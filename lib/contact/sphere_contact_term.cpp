@@ -152,13 +152,6 @@ void SphereContactTerm::prepare(const Particles& p, const StepContext&) {
 
 void SphereContactTerm::compute_team(const Particles& p, ForceTorque& ft, const StepContext& ctx,
                                      const Team& team) {
-    // A bond that broke in this evaluation (the bond term comes first) turns its pair into a
-    // contact pair: rebuild now, so that the list has it. Rare: one thread builds.
-    if (bonds_changed()) {
-        team.barrier();  // every thread has seen the old count
-        if (team.index == 0) timed_rebuild(p);
-        team.barrier();
-    }
     const std::size_t n = p.size();
     const ContactRows rows{list_.row_start().data(), list_.partner().data(), &pairs_,
                            history_.data()};

@@ -33,7 +33,8 @@ class SphereContactTerm final : public TeamForceTerm {
 
     std::string name() const override { return "sphere-sphere contacts (Hertz-Mindlin)"; }
     std::string describe() const override;
-    /// Rebuilds the list when it is stale; compute_team rebuilds it when a bond has just broken.
+    /// Rebuilds the list when it is stale or a bond has broken since the last build (the bonds
+    /// mark their breaks after the evaluation they break in: the pair is listed from the next).
     void prepare(const Particles& p, const StepContext& ctx) override;
     void compute_team(const Particles& p, ForceTorque& ft, const StepContext& ctx,
                       const Team& team) override;

@@ -81,9 +81,9 @@ class ForceTerm {
 /// The same additions happen in the same order either way: the bits do not change.
 ///
 /// The rule of the team: compute_team writes the forces of its own thread's spheres only
-/// (Team::range), except between two barriers of the team (and then it says so in
-/// writes_others_spheres); it may read any sphere's state (nothing moves a sphere during the
-/// evaluation).
+/// (Team::range), except between two barriers of its own; it may read any sphere's state
+/// (nothing moves a sphere during the evaluation). The terms therefore follow one another with
+/// no barrier between them.
 class TeamForceTerm : public ForceTerm {
   public:
     TermEnergy compute(const Particles& p, ForceTorque& ft, const StepContext& ctx) final {
@@ -100,9 +100,6 @@ class TeamForceTerm : public ForceTerm {
                               const Team& team) = 0;
     /// One thread, after the team: sums the threads' partial results.
     virtual TermEnergy finish() = 0;
-    /// True when compute_team writes other threads' spheres (between barriers of its own):
-    /// then it must not start before every thread has finished the term before it.
-    virtual bool writes_others_spheres() const { return false; }
 };
 
 }  // namespace fiberdem

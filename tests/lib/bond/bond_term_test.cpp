@@ -6,9 +6,11 @@
 
 #include <algorithm>
 #include <catch2/catch.hpp>
+#include <iostream>
 #include <vector>
 
 #include "lib/bond/bond_creation.hpp"
+#include "lib/parallel.hpp"
 #include "tests/lib/test_support.hpp"
 
 using namespace fiberdem;
@@ -203,4 +205,130 @@ TEST_CASE("bond term: observed bond quantities are those of evaluate", "[bond][t
     CHECK(o.strain[1] == Approx(0.01).epsilon(1e-10));
     CHECK(o.normal_force[1] == Approx(-bonds.coeff(1).k_n * 0.01e-3).epsilon(1e-10));
     CHECK(o.energy[1] == Approx(0.5 * bonds.coeff(1).k_n * 1e-10).epsilon(1e-8));
+}
+
+namespace {
+
+/// 100 straight fibers of 30 spheres along x, stacked in y in a shuffled order; then cross-links
+/// between fibers that lie side by side, added after all the chain bonds (so out of sphere
+/// order, and between spheres far apart in index), every seventh of them pulled beyond s_max
+/// (it breaks). Moved and turned at random.
+struct Network {
+    Particles p;
+    Bonds bonds;
+};
+
+Network network(Random& rng) {
+    Network n;
+    constexpr int fibers = 100, spheres = 30;
+    const double s_0 = 1.0e-3;
+    std::vector<int> slot(fibers);
+    for (int f = 0; f < fibers; ++f) slot[f] = f;
+    for (int f = fibers - 1; f > 0; --f)
+        std::swap(slot[f], slot[static_cast<int>(rng.uniform(0.0, f + 0.999))]);
+    const FiberMaterial fm = material_a;
+    for (int f = 0; f < fibers; ++f) {
+        const std::size_t first = n.p.size();
+        for (int k = 0; k < spheres; ++k)
+            n.p.add(Vec3(k * s_0, slot[f] * s_0, 0.0), 0.45e-3, 1000.0, f, 0);
+        REQUIRE_FALSE(
+            create_fiber_bonds(n.p, {fm}, {first, spheres, false, 1.2 * s_0, false}, n.bonds));
+    }
+    std::vector<int> fiber_at(fibers);
+    for (int f = 0; f < fibers; ++f) fiber_at[slot[f]] = f;
+    int links = 0;
+    for (int y = 0; y + 1 < fibers; ++y)
+        for (int k = 0; k < spheres; k += 3) {
+            const auto a = static_cast<std::int32_t>(fiber_at[y] * spheres + k);
+            const auto b = static_cast<std::int32_t>(fiber_at[y + 1] * spheres + k);
+            n.bonds.add(a, b, n.bonds.rest(0), n.bonds.coeff(0), false);
+            if (++links % 7 == 0) n.p.position[b] += Vec3(0.0, 0.25 * s_0, 0.0);  // beyond s_max
+        }
+    for (std::size_t k = 0; k < n.p.size(); ++k) {
+        n.p.position[k] += rng.vector(0.02e-3);
+        n.p.orientation[k] = turned(rng.vector(0.1), n.p.orientation[k]);
+        n.p.velocity[k] = rng.vector(0.05);
+        n.p.angular_velocity[k] = rng.vector(50.0);
+    }
+    return n;
+}
+
+}  // namespace
+
+TEST_CASE("bond term: threads change no bit, bonds across ranges and out of sphere order too",
+          "[bond][term][threads]") {
+    const int before = thread_count();
+    Random rng(17);
+    const Network start = network(rng);
+    const std::size_t n = start.p.size();
+    REQUIRE(n >= default_grain);  // a real team from two threads on
+
+    // The schedule: thread t gets exactly the groups with a bond that touches its spheres.
+    for (std::size_t team = 1; team <= 4; ++team) {
+        const BondSchedule s = BondSchedule::of(start.bonds, n, team);
+        REQUIRE(s.runs.size() == team);
+        for (std::size_t t = 0; t < team; ++t) {
+            const auto [first, last] = team_range(n, t, team);
+            const auto in = [&](std::int32_t x) {
+                return static_cast<std::size_t>(x) >= first && static_cast<std::size_t>(x) < last;
+            };
+            std::vector<bool> want((start.bonds.size() + 3) / 4, false), got(want.size(), false);
+            for (std::size_t b = 0; b < start.bonds.size(); ++b)
+                if (in(start.bonds.i[b]) || in(start.bonds.j[b])) want[b / 4] = true;
+            std::uint32_t end = 0;
+            for (const auto& [g0, g1] : s.runs[t]) {
+                CHECK(g0 >= end);  // ascending and disjoint
+                CHECK(g1 > g0);
+                end = g1;
+                for (std::uint32_t g = g0; g < g1; ++g) got[g] = true;
+            }
+            CHECK(got == want);
+        }
+    }
+
+    // Forces, torques, energies and breaks: the same bits on 1 to 4 threads.
+    struct Result {
+        ForceTorque ft;
+        TermEnergy e;
+        std::vector<std::uint8_t> intact;
+    };
+    std::vector<Result> results;
+    std::size_t across = 0;  // bonds whose spheres lie in the two threads' ranges, for 2
+    const std::size_t half = team_range(n, 0, 2).second;
+    for (std::size_t b = 0; b < start.bonds.size(); ++b)
+        across += (static_cast<std::size_t>(start.bonds.i[b]) < half) !=
+                  (static_cast<std::size_t>(start.bonds.j[b]) < half);
+    for (const int threads : {1, 2, 3, 4}) {
+        set_thread_count(threads);
+        Network net = start;
+        Result r;
+        r.ft.reset(n);
+        r.e = accumulate_bond_forces<true, true>(net.p, net.bonds, r.ft);
+        r.intact = net.bonds.intact;
+        CHECK(net.bonds.broken == net.bonds.size() - net.bonds.count_intact());
+        results.push_back(std::move(r));
+    }
+    set_thread_count(before);
+    const std::size_t broken =
+        start.bonds.size() -
+        static_cast<std::size_t>(std::count(results[0].intact.begin(), results[0].intact.end(), 1));
+    std::cout << "[measured] " << start.bonds.size() << " bonds on " << n << " spheres, " << across
+              << " across the 2-thread ranges, " << broken << " broken\n";
+    CHECK(across > 30);
+    CHECK(broken > 10);
+    for (std::size_t k = 1; k < results.size(); ++k) {
+        CHECK(results[k].ft.force == results[0].ft.force);
+        CHECK(results[k].ft.torque == results[0].ft.torque);
+        CHECK(results[k].e.potential == results[0].e.potential);
+        CHECK(results[k].e.dissipation == results[0].e.dissipation);
+        CHECK(results[k].intact == results[0].intact);
+    }
+    // And the total is Newton's third law: the bonds' forces cancel (to round-off).
+    Vec3 sum = Vec3::Zero();
+    double scale = 0.0;
+    for (const Vec3& f : results[0].ft.force) {
+        sum += f;
+        scale = std::max(scale, f.norm());
+    }
+    CHECK(sum.norm() <= 1e-10 * scale);
 }
