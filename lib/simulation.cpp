@@ -25,6 +25,8 @@ Simulation::Simulation(Particles& p, std::vector<std::unique_ptr<ForceTerm>> ter
     for (const auto& term : terms_)
         if (TeamForceTerm* t = term->team_term()) team_terms_.push_back(t);
     if (team_terms_.size() != terms_.size()) team_terms_.clear();
+    for (const auto& term : terms_)
+        if (term->watches_drift()) drift_watchers_.push_back(term.get());
     // No time passes in the initial evaluation: contact histories must not advance.
     const TermEnergy e = evaluate_forces(0.0);
     energy_.kinetic = kinetic_energy(p_);
@@ -131,7 +133,14 @@ TermEnergy Simulation::evaluate_forces_and_kick(VelocityVerlet::Motion& motion) 
 
 void Simulation::step() {
     const auto t0 = profiling_ ? Clock::now() : Clock::time_point{};
-    integrator_.kick_drift(p_, ft_, dt_);
+    if (drift_watchers_.empty()) {
+        integrator_.kick_drift(p_, ft_, dt_);
+    } else {
+        for (ForceTerm* w : drift_watchers_) w->before_drift(p_);
+        integrator_.kick_drift(p_, ft_, dt_, [&](std::size_t begin, std::size_t end) {
+            for (ForceTerm* w : drift_watchers_) w->after_drift(p_, begin, end);
+        });
+    }
     ++steps_;
     time_ = static_cast<double>(steps_) * dt_;  // no accumulated round-off
     if (profiling_) profile_.integration_seconds += seconds(t0, Clock::now());

@@ -9,8 +9,17 @@
 
 namespace fiberdem {
 
+bool NeighborList::moved_far(const Particles& p, std::size_t begin, std::size_t end) const {
+    bool any = false;
+    for (std::size_t i = begin; i < end; ++i) {
+        const Vec3 moved = p.position[i] - origin_ - x_at_build_[i].cast<double>();
+        any = any || moved.squaredNorm() > allowed2_;
+    }
+    return any;
+}
+
 bool NeighborList::stale(const Particles& p) const {
-    if (x_at_build_.size() != p.size() || builds_ == 0) return true;
+    if (!fits(p)) return true;
     struct Moved {
         bool any = false;
         Moved& operator+=(const Moved& o) {
@@ -18,16 +27,9 @@ bool NeighborList::stale(const Particles& p) const {
             return *this;
         }
     };
-    return parallel_reduce<Moved>(p.size(),
-                                  [&](std::size_t begin, std::size_t end) {
-                                      Moved m;
-                                      for (std::size_t i = begin; i < end; ++i) {
-                                          const Vec3 moved = p.position[i] - origin_ -
-                                                             x_at_build_[i].cast<double>();
-                                          m.any = m.any || moved.squaredNorm() > allowed2_;
-                                      }
-                                      return m;
-                                  })
+    return parallel_reduce<Moved>(
+               p.size(),
+               [&](std::size_t begin, std::size_t end) { return Moved{moved_far(p, begin, end)}; })
         .any;
 }
 

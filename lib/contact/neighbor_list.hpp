@@ -22,6 +22,10 @@ class NeighborList {
     /// 2^-24 of the spheres' box: 1e-5 of the skin for a box 1,000 skins wide). Cost: one squared
     /// distance per sphere.
     bool stale(const Particles& p) const;
+    /// The parts of stale(): whether the list was built for these spheres at all, and whether
+    /// one of the spheres [begin, end) has moved more than skin/2 since (fits(p) must hold).
+    bool fits(const Particles& p) const { return builds_ > 0 && x_at_build_.size() == p.size(); }
+    bool moved_far(const Particles& p, std::size_t begin, std::size_t end) const;
 
     /// Rebuilds the list: pairs with |x_i - x_j| < r_i + r_j + skin. Cells are at least
     /// 2 r_max + skin wide; spheres are binned by a counting sort (O(N)), each scans its 27

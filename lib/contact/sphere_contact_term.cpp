@@ -143,8 +143,23 @@ bool SphereContactTerm::bonds_changed() const {
     return bonds_ != nullptr && bonds_->broken != broken_at_build_;
 }
 
+void SphereContactTerm::before_drift(const Particles& p) {
+    drift_watched_ = list_.fits(p);
+    moved_far_.assign(drift_watched_ ? block_count(p.size()) : 0, 0);
+}
+
+void SphereContactTerm::after_drift(const Particles& p, std::size_t begin, std::size_t end) {
+    if (drift_watched_) moved_far_[begin / parallel_block] = list_.moved_far(p, begin, end);
+}
+
 void SphereContactTerm::prepare(const Particles& p, const StepContext&) {
-    if (bonds_changed() || list_.stale(p)) timed_rebuild(p);
+    // After a watched drift the blocks' flags say it; otherwise (the first step, a direct
+    // compute) one pass over the spheres.
+    const bool stale = drift_watched_
+                           ? std::find(moved_far_.begin(), moved_far_.end(), 1) != moved_far_.end()
+                           : list_.stale(p);
+    drift_watched_ = false;
+    if (bonds_changed() || stale) timed_rebuild(p);
     // Every block is written by the thread whose range holds it (ranges are whole blocks).
     partial_.resize((p.size() + rows_per_block - 1) / rows_per_block);
     deferred_.resize(static_cast<std::size_t>(std::max(1, thread_count())));

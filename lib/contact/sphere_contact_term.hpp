@@ -39,6 +39,10 @@ class SphereContactTerm final : public TeamForceTerm {
     void compute_team(const Particles& p, ForceTorque& ft, const StepContext& ctx,
                       const Team& team) override;
     TermEnergy finish() override;
+    /// The stale check, block by block right after the drift (while the positions are in cache).
+    bool watches_drift() const override { return true; }
+    void before_drift(const Particles& p) override;
+    void after_drift(const Particles& p, std::size_t begin, std::size_t end) override;
     std::vector<TimeStepLimit> time_step_limits(const Particles& p) const override;
     bool centre_of_mass_neutral() const override { return true; }
 
@@ -84,6 +88,10 @@ class SphereContactTerm final : public TeamForceTerm {
     std::vector<std::vector<Deferred>> deferred_;  ///< per thread: forces for later ranges
     double rebuild_seconds_ = 0.0;
     std::vector<Partial> partial_;  ///< per block of rows, added in block order
+    /// Per block of parallel_block spheres: moved more than skin/2 in the last drift. Valid
+    /// from before_drift until the next prepare, and only when the list fitted the spheres.
+    std::vector<std::uint8_t> moved_far_;
+    bool drift_watched_ = false;
     std::size_t contacts_ = 0;
     double max_overlap_ = 0.0;
 };

@@ -92,12 +92,18 @@ FIBERDEM_HOT_LOOP VelocityVerlet::Motion kick_range(Particles& p, const ForceTor
 }  // namespace
 
 void VelocityVerlet::kick_drift(Particles& p, ForceTorque& ft, double dt) {
+    kick_drift(p, ft, dt, [](std::size_t, std::size_t) {});
+}
+
+void VelocityVerlet::kick_drift(Particles& p, ForceTorque& ft, double dt,
+                                const std::function<void(std::size_t, std::size_t)>& after_block) {
     cache_inverse_masses(p);
     v_half_.resize(p.size());
     omega_half_.resize(p.size());
     parallel_blocks(p.size(), [&](std::size_t begin, std::size_t end) {
         kick_drift_range(p, ft, dt, inv_mass_.data(), inv_inertia_.data(), v_half_.data(),
                          omega_half_.data(), begin, end);
+        after_block(begin, end);
     });
 }
 

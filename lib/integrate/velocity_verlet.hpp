@@ -14,6 +14,10 @@ class VelocityVerlet {
     /// First half: half kick and drift of every free sphere; leaves the predicted velocities in
     /// p.velocity and p.angular_velocity for the force evaluation, and ft zeroed for it.
     void kick_drift(Particles& p, ForceTorque& ft, double dt);
+    /// The same, calling after_block(begin, end) on each block of spheres right after it has
+    /// moved, on the thread that moved it.
+    void kick_drift(Particles& p, ForceTorque& ft, double dt,
+                    const std::function<void(std::size_t, std::size_t)>& after_block);
 
     /// Kinetic energy (translation + rotation) [J] and linear momentum [kg m/s] of a state.
     struct Motion {

@@ -164,38 +164,40 @@ TEST_CASE("sphere contacts: linear and angular momentum are conserved to round-o
     CHECK(dL <= momentum_tol);
 }
 
+// 392 pressed-together spheres and 1,608 far apart and at rest, all numbered in random order.
+Particles scattered_spheres() {
+    test::Random rng(11);
+    std::vector<int> order(2000);
+    for (int k = 0; k < 2000; ++k) order[k] = k;
+    for (int k = 1999; k > 0; --k)
+        std::swap(order[k], order[static_cast<int>(rng.uniform(0.0, k + 1.0)) % (k + 1)]);
+    Particles p;
+    for (const int c : order) {
+        if (c < 392) {  // the pressed lattice, overlaps up to 0.05 mm
+            p.add(1.95e-3 * Vec3(c % 7, (c / 7) % 7, c / 49), rng.uniform(0.95e-3, 1.0e-3),
+                  c % 3 == 0 ? rho_a : rho_b, c, c % 2);
+            p.velocity[p.size() - 1] = rng.vector(0.5);
+            p.angular_velocity[p.size() - 1] = rng.vector(300.0);
+        } else {
+            const int k = c - 392;
+            p.add(Vec3(0.1, 0.0, 0.0) + 5e-3 * Vec3(k % 12, (k / 12) % 12, k / 144), 1.0e-3, rho_b,
+                  c, 0);
+        }
+    }
+    return p;
+}
+
 TEST_CASE("sphere contacts: threads change no bit when every range holds partners of every other",
           "[contact][threads]") {
-    // 392 pressed-together spheres and 1,608 far apart and at rest, all numbered in random order:
-    // a sphere's partners lie in every thread's range, so that the terms deferred from all the
-    // earlier ranges must be added in the one order (descending row) that one thread makes.
-    auto scene = [] {
-        test::Random rng(11);
-        std::vector<int> order(2000);
-        for (int k = 0; k < 2000; ++k) order[k] = k;
-        for (int k = 1999; k > 0; --k)
-            std::swap(order[k], order[static_cast<int>(rng.uniform(0.0, k + 1.0)) % (k + 1)]);
-        Particles p;
-        for (const int c : order) {
-            if (c < 392) {  // the pressed lattice, overlaps up to 0.05 mm
-                p.add(1.95e-3 * Vec3(c % 7, (c / 7) % 7, c / 49), rng.uniform(0.95e-3, 1.0e-3),
-                      c % 3 == 0 ? rho_a : rho_b, c, c % 2);
-                p.velocity[p.size() - 1] = rng.vector(0.5);
-                p.angular_velocity[p.size() - 1] = rng.vector(300.0);
-            } else {
-                const int k = c - 392;
-                p.add(Vec3(0.1, 0.0, 0.0) + 5e-3 * Vec3(k % 12, (k / 12) % 12, k / 144), 1.0e-3,
-                      rho_b, c, 0);
-            }
-        }
-        return p;
-    };
+    // scattered_spheres: a sphere's partners lie in every thread's range, so that the terms
+    // deferred from all the earlier ranges must be added in the one order (descending row) that one
+    // thread makes.
     const int before = thread_count();
     std::vector<Particles> runs;
     std::size_t most = 0;
     for (const int threads : {1, 2, 3}) {
         set_thread_count(threads);
-        runs.push_back(scene());
+        runs.push_back(scattered_spheres());
         std::vector<std::unique_ptr<ForceTerm>> terms;
         terms.push_back(contacts({material(0.5, 0.5), material(0.8, 0.3)}));
         auto* term = static_cast<SphereContactTerm*>(terms[0].get());
@@ -216,6 +218,70 @@ TEST_CASE("sphere contacts: threads change no bit when every range holds partner
         CHECK(runs[r].velocity == runs[0].velocity);
         CHECK(runs[r].angular_velocity == runs[0].angular_velocity);
     }
+}
+
+namespace {
+
+/// The contact term behind a plain ForceTerm: it does not watch the drift, so every evaluation
+/// makes the list's own full stale check (and the simulation evaluates term by term).
+class UnwatchedContacts final : public ForceTerm {
+  public:
+    explicit UnwatchedContacts(std::unique_ptr<SphereContactTerm> t) : t_(std::move(t)) {}
+    std::string name() const override { return t_->name(); }
+    std::string describe() const override { return t_->describe(); }
+    TermEnergy compute(const Particles& p, ForceTorque& ft, const StepContext& ctx) override {
+        return t_->compute(p, ft, ctx);
+    }
+    std::vector<TimeStepLimit> time_step_limits(const Particles& p) const override {
+        return t_->time_step_limits(p);
+    }
+    const SphereContactTerm& inner() const { return *t_; }
+
+  private:
+    std::unique_ptr<SphereContactTerm> t_;
+};
+
+}  // namespace
+
+TEST_CASE("sphere contacts: the stale check after the drift rebuilds when the full check does",
+          "[contact][neighbor]") {
+    // The drift's block-by-block check (on two threads) against the full pass over the spheres
+    // before every evaluation, with a thin skin that makes the list go stale every few steps.
+    const int before = thread_count();
+    set_thread_count(2);
+    const double skin = 0.02e-3;
+    std::vector<std::size_t> builds_watched, builds_full;
+    Particles watched = scattered_spheres(), full = scattered_spheres();
+    {
+        std::vector<std::unique_ptr<ForceTerm>> terms;
+        terms.push_back(contacts({material(0.5, 0.5), material(0.8, 0.3)}, nullptr, skin));
+        const auto* term = static_cast<SphereContactTerm*>(terms[0].get());
+        REQUIRE(term->watches_drift());
+        Simulation sim(watched, std::move(terms), 2e-7, 0.0);
+        for (int s = 0; s < 1000; ++s) {
+            sim.step();
+            builds_watched.push_back(term->neighbor_list().builds());
+        }
+    }
+    {
+        std::vector<std::unique_ptr<ForceTerm>> terms;
+        terms.push_back(std::make_unique<UnwatchedContacts>(
+            contacts({material(0.5, 0.5), material(0.8, 0.3)}, nullptr, skin)));
+        const auto* term = static_cast<UnwatchedContacts*>(terms[0].get());
+        REQUIRE_FALSE(term->watches_drift());
+        Simulation sim(full, std::move(terms), 2e-7, 0.0);
+        for (int s = 0; s < 1000; ++s) {
+            sim.step();
+            builds_full.push_back(term->inner().neighbor_list().builds());
+        }
+    }
+    set_thread_count(before);
+    std::cout << "[measured] 2,000 spheres, 1000 steps: " << builds_full.back()
+              << " list builds, at the same steps with the check after the drift\n";
+    CHECK(builds_full.back() >= 10);
+    CHECK(builds_watched == builds_full);
+    CHECK(watched.position == full.position);
+    CHECK(watched.angular_velocity == full.angular_velocity);
 }
 
 TEST_CASE("neighbour list: the cell-list build finds exactly the brute-force pairs",
