@@ -25,6 +25,7 @@ Simulation::Simulation(Particles& p, std::vector<std::unique_ptr<ForceTerm>> ter
     for (const auto& term : terms_)
         if (TeamForceTerm* t = term->team_term()) team_terms_.push_back(t);
     if (team_terms_.size() != terms_.size()) team_terms_.clear();
+    kick_waits_ = kick_needs_barrier(team_terms_);
     for (const auto& term : terms_)
         if (term->watches_drift()) drift_watchers_.push_back(term.get());
     // No time passes in the initial evaluation: contact histories must not advance.
@@ -115,7 +116,10 @@ TermEnergy Simulation::evaluate_forces_and_kick(VelocityVerlet::Motion& motion) 
             team_terms_[k]->compute_team(p_, ft_, ctx, team);
             if (team.index == 0) lap(term_seconds[k]);
         }
-        team.barrier();  // every sphere's forces are complete
+        // Every term writes only this thread's spheres (or between barriers of its own): their
+        // forces are complete once this thread's terms are done. Wait only if a term may still
+        // be reading this thread's velocities (kick_needs_barrier).
+        if (kick_waits_) team.barrier();
         integrator_.kick_team(p_, ft_, dt_, team);
         // Profiling: the wait for the last thread to finish counts as the team's too.
         if (team.waited != nullptr) team.barrier();

@@ -77,6 +77,7 @@ class Simulation {
     Particles& p_;
     std::vector<std::unique_ptr<ForceTerm>> terms_;
     std::vector<TeamForceTerm*> team_terms_;  // all of terms_, or empty
+    bool kick_waits_ = true;                  // kick_needs_barrier(team_terms_)
     std::vector<ForceTerm*> drift_watchers_;  // the terms of terms_ that watch the drift
     double dt_;
     double energy_floor_;

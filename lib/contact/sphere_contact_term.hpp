@@ -39,6 +39,7 @@ class SphereContactTerm final : public TeamForceTerm {
     void compute_team(const Particles& p, ForceTorque& ft, const StepContext& ctx,
                       const Team& team) override;
     TermEnergy finish() override;
+    Reads reads() const override { return Reads::any_sphere_then_barrier; }
     /// The stale check, block by block right after the drift (while the positions are in cache).
     bool watches_drift() const override { return true; }
     void before_drift(const Particles& p) override;

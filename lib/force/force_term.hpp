@@ -109,6 +109,26 @@ class TeamForceTerm : public ForceTerm {
                               const Team& team) = 0;
     /// One thread, after the team: sums the threads' partial results.
     virtual TermEnergy finish() = 0;
+
+    /// Which spheres compute_team reads. Simulation::step lets a thread start its kick (which
+    /// changes its own spheres' velocities) without waiting for the others when no term after
+    /// the last barrier reads another thread's spheres (kick_needs_barrier).
+    enum class Reads {
+        own_spheres,              ///< only the thread's own (gravity, drag, plane walls)
+        any_sphere,               ///< any sphere, up to its end (bonds)
+        any_sphere_then_barrier,  ///< any sphere, then own ones only behind a barrier (contacts)
+    };
+    virtual Reads reads() const { return Reads::any_sphere; }
 };
+
+/// Whether the kick after these terms (in this order) must wait for every thread of the team:
+/// when a term reads other threads' spheres after the last barrier.
+inline bool kick_needs_barrier(const std::vector<TeamForceTerm*>& terms) {
+    for (auto t = terms.rbegin(); t != terms.rend(); ++t) {
+        const TeamForceTerm::Reads r = (*t)->reads();
+        if (r != TeamForceTerm::Reads::own_spheres) return r == TeamForceTerm::Reads::any_sphere;
+    }
+    return false;
+}
 
 }  // namespace fiberdem

@@ -15,6 +15,7 @@ class GravityTerm final : public TeamForceTerm {
     void prepare(const Particles& p, const StepContext&) override { sums_.prepare(p.size()); }
     void compute_team(const Particles& p, ForceTorque& ft, const StepContext& ctx,
                       const Team& team) override;
+    Reads reads() const override { return Reads::own_spheres; }
     TermEnergy finish() override { return sums_.total(); }
     std::vector<TimeStepLimit> time_step_limits(const Particles&) const override { return {}; }
     /// Uniform: sum_i m_i g . (v_i - v_cm) = 0.

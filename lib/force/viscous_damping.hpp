@@ -15,6 +15,7 @@ class ViscousDampingTerm final : public TeamForceTerm {
     void prepare(const Particles& p, const StepContext&) override { sums_.prepare(p.size()); }
     void compute_team(const Particles& p, ForceTorque& ft, const StepContext& ctx,
                       const Team& team) override;
+    Reads reads() const override { return Reads::own_spheres; }
     TermEnergy finish() override { return sums_.total(); }
     /// A pure drag under the integrator (dashpots see the predicted velocity) is stable for
     /// dt < 1/c.

@@ -49,6 +49,7 @@ class PlaneWallTerm final : public TeamForceTerm {
     void prepare(const Particles& p, const StepContext& ctx) override;
     void compute_team(const Particles& p, ForceTorque& ft, const StepContext& ctx,
                       const Team& team) override;
+    Reads reads() const override { return Reads::own_spheres; }
     TermEnergy finish() override;
     std::vector<TimeStepLimit> time_step_limits(const Particles& p) const override;
 

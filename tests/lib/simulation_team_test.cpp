@@ -1,7 +1,7 @@
 // One thread team per step (Simulation::step, TeamForceTerm): running every term and the kick in
 // one team makes the same additions in the same order as evaluating the terms one by one, on
-// any number of threads — while bonds break, the neighbour list is rebuilt inside the team and
-// spheres hit each other and the floor.
+// any number of threads — while bonds break, the neighbour list is rebuilt and spheres hit each
+// other and the floor.
 
 #include <algorithm>
 #include <catch2/catch.hpp>
@@ -13,6 +13,7 @@
 #include "lib/bond/bond_term.hpp"
 #include "lib/contact/sphere_contact_term.hpp"
 #include "lib/force/gravity.hpp"
+#include "lib/force/viscous_damping.hpp"
 #include "lib/parallel.hpp"
 #include "lib/simulation.hpp"
 #include "lib/wall/plane_wall.hpp"
@@ -112,4 +113,25 @@ TEST_CASE("simulation: one thread team per step gives the bits of term-by-term e
         CHECK(runs[k].p.angular_velocity == a.p.angular_velocity);
         CHECK(runs[k].total_energy == a.total_energy);
     }
+}
+
+TEST_CASE("simulation: a thread kicks without waiting only when no term still reads its spheres",
+          "[simulation][threads]") {
+    // The kick changes the velocities of the thread's own spheres. A term after the last barrier
+    // that reads other threads' spheres (the bonds read both ends) may still be reading them.
+    Bonds bonds;
+    const ContactMaterial m{1e7, 0.3, 0.5, 0.5};
+    auto bond_term = make_bond_term(bonds, true, true);
+    GravityTerm gravity(Vec3(0.0, 0.0, -9.81));
+    ViscousDampingTerm drag(1.0);
+    SphereContactTerm contacts({m}, &bonds, 0.1e-3, 1.0);
+    PlaneWallTerm floor({PlaneWall{Vec3::Zero(), Vec3(0.0, 0.0, 1.0), m}}, {m}, 1.0);
+    TeamForceTerm* b = bond_term->team_term();
+    REQUIRE(b != nullptr);
+    CHECK_FALSE(kick_needs_barrier({}));
+    CHECK_FALSE(kick_needs_barrier({&gravity, &drag, &floor}));
+    CHECK_FALSE(kick_needs_barrier({b, &gravity, &contacts, &floor}));  // the fiber pile
+    CHECK(kick_needs_barrier({b, &gravity}));
+    CHECK(kick_needs_barrier({&contacts, b, &floor}));
+    CHECK_FALSE(kick_needs_barrier({b, &contacts, &drag}));
 }
