@@ -251,7 +251,9 @@ RunStatus run_scene(const RunOptions& opt) {
     long last_output_step = 0;
     for (long s = 1; s <= steps; ++s) {
         bond_updates += static_cast<double>(intact);  // the bonds intact when the step begins
-        sim.step();
+        // Nothing reads the spheres until the next step unless this step is an output's: the
+        // next step's drift may then run in this one's thread team (Simulation::step).
+        sim.step(s < steps && s % output_every != 0);
         intact = model.bonds.size() - model.bonds.broken;
         if (opt.profile) {
             contact_updates += static_cast<double>(contact_terms.sphere_contacts());

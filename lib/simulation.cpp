@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <sstream>
 
 #include "lib/parallel.hpp"
@@ -88,7 +89,11 @@ TermEnergy Simulation::evaluate_forces(double dt) {
     return sum;
 }
 
-TermEnergy Simulation::evaluate_forces_and_kick(VelocityVerlet::Motion& motion) {
+void Simulation::drift_watch(std::size_t begin, std::size_t end) {
+    for (ForceTerm* w : drift_watchers_) w->after_drift(p_, begin, end);
+}
+
+TermEnergy Simulation::evaluate_forces_and_kick(VelocityVerlet::Motion& motion, bool drift_next) {
     const std::size_t n = p_.size();
     if (ft_.force.size() != n) ft_.reset(n);
     const StepContext ctx{time_, dt_};
@@ -106,6 +111,12 @@ TermEnergy Simulation::evaluate_forces_and_kick(VelocityVerlet::Motion& motion) 
         lap(term_seconds[k]);
     }
     integrator_.prepare_kick(p_);
+    const std::function<void(std::size_t, std::size_t)> watch =
+        [this](std::size_t b, std::size_t e) { drift_watch(b, e); };
+    if (drift_next) {
+        for (ForceTerm* w : drift_watchers_) w->before_drift(p_);
+        integrator_.prepare_drift(p_);
+    }
     std::vector<double>& waits = profile_.thread_wait_seconds;
     if (profiling_ && waits.size() < static_cast<std::size_t>(thread_count()))
         waits.resize(static_cast<std::size_t>(thread_count()), 0.0);
@@ -120,7 +131,10 @@ TermEnergy Simulation::evaluate_forces_and_kick(VelocityVerlet::Motion& motion) 
         // forces are complete once this thread's terms are done. Wait only if a term may still
         // be reading this thread's velocities (kick_needs_barrier).
         if (kick_waits_) team.barrier();
-        integrator_.kick_team(p_, ft_, dt_, team);
+        if (drift_next)
+            integrator_.kick_then_drift_team(p_, ft_, dt_, team, watch);
+        else
+            integrator_.kick_team(p_, ft_, dt_, team);
         // Profiling: the wait for the last thread to finish counts as the team's too.
         if (team.waited != nullptr) team.barrier();
         if (team.index == 0) lap(profile_.integration_seconds);
@@ -135,15 +149,16 @@ TermEnergy Simulation::evaluate_forces_and_kick(VelocityVerlet::Motion& motion) 
     return sum;
 }
 
-void Simulation::step() {
+void Simulation::step(bool then_step) {
     const auto t0 = profiling_ ? Clock::now() : Clock::time_point{};
-    if (drift_watchers_.empty()) {
+    if (drifted_) {
+        drifted_ = false;  // the last step's team did it
+    } else if (drift_watchers_.empty()) {
         integrator_.kick_drift(p_, ft_, dt_);
     } else {
         for (ForceTerm* w : drift_watchers_) w->before_drift(p_);
-        integrator_.kick_drift(p_, ft_, dt_, [&](std::size_t begin, std::size_t end) {
-            for (ForceTerm* w : drift_watchers_) w->after_drift(p_, begin, end);
-        });
+        integrator_.kick_drift(
+            p_, ft_, dt_, [this](std::size_t begin, std::size_t end) { drift_watch(begin, end); });
     }
     ++steps_;
     time_ = static_cast<double>(steps_) * dt_;  // no accumulated round-off
@@ -151,8 +166,9 @@ void Simulation::step() {
     TermEnergy e;
     VelocityVerlet::Motion motion;
     if (!team_terms_.empty()) {
-        // One thread team for all the terms and the kick.
-        e = evaluate_forces_and_kick(motion);
+        // One thread team for all the terms and the kick (and the next step's drift).
+        e = evaluate_forces_and_kick(motion, then_step);
+        drifted_ = then_step;
     } else {
         e = evaluate_forces(dt_);
         const auto t2 = profiling_ ? Clock::now() : Clock::time_point{};

@@ -37,7 +37,11 @@ class Simulation {
                double energy_floor);
 
     /// Advances one step of dt. Afterwards divergence() tells whether the new state is bad.
-    void step();
+    /// then_step: the caller's next call is step() again, with nothing reading or changing the
+    /// spheres in between (no output): the next step's half kick and drift then run at the end
+    /// of this one, on each block of spheres right after its kick, while the block is in
+    /// cache (the same bits). Without a thread team (mesh walls) it changes nothing.
+    void step(bool then_step = false);
 
     double time() const { return time_; }
     double dt() const { return dt_; }
@@ -71,7 +75,10 @@ class Simulation {
   private:
     TermEnergy evaluate_forces(double dt);
     /// The forces and the second kick in one thread team (when every term is a TeamForceTerm).
-    TermEnergy evaluate_forces_and_kick(VelocityVerlet::Motion& motion);
+    /// drift_next: then also the next step's kick_drift, block by block after the kick.
+    TermEnergy evaluate_forces_and_kick(VelocityVerlet::Motion& motion, bool drift_next);
+    /// The drift watchers' after_drift on spheres [begin, end).
+    void drift_watch(std::size_t begin, std::size_t end);
     void check();
 
     Particles& p_;
@@ -79,6 +86,7 @@ class Simulation {
     std::vector<TeamForceTerm*> team_terms_;  // all of terms_, or empty
     bool kick_waits_ = true;                  // kick_needs_barrier(team_terms_)
     std::vector<ForceTerm*> drift_watchers_;  // the terms of terms_ that watch the drift
+    bool drifted_ = false;  // the next step's kick_drift has run (step with then_step)
     double dt_;
     double energy_floor_;
     ForceTorque ft_;

@@ -95,11 +95,15 @@ void VelocityVerlet::kick_drift(Particles& p, ForceTorque& ft, double dt) {
     kick_drift(p, ft, dt, [](std::size_t, std::size_t) {});
 }
 
-void VelocityVerlet::kick_drift(Particles& p, ForceTorque& ft, double dt,
-                                const std::function<void(std::size_t, std::size_t)>& after_block) {
+void VelocityVerlet::prepare_drift(const Particles& p) {
     cache_inverse_masses(p);
     v_half_.resize(p.size());
     omega_half_.resize(p.size());
+}
+
+void VelocityVerlet::kick_drift(Particles& p, ForceTorque& ft, double dt,
+                                const std::function<void(std::size_t, std::size_t)>& after_block) {
+    prepare_drift(p);
     parallel_blocks(p.size(), [&](std::size_t begin, std::size_t end) {
         kick_drift_range(p, ft, dt, inv_mass_.data(), inv_inertia_.data(), v_half_.data(),
                          omega_half_.data(), begin, end);
@@ -117,6 +121,19 @@ void VelocityVerlet::kick_team(Particles& p, const ForceTorque& ft, double dt, c
     motion_.compute(p.size(), team, [&](std::size_t begin, std::size_t end) {
         return kick_range(p, ft, dt, inv_mass_.data(), inv_inertia_.data(), v_half_.data(),
                           omega_half_.data(), begin, end);
+    });
+}
+
+void VelocityVerlet::kick_then_drift_team(
+    Particles& p, ForceTorque& ft, double dt, const Team& team,
+    const std::function<void(std::size_t, std::size_t)>& after_block) {
+    motion_.compute(p.size(), team, [&](std::size_t begin, std::size_t end) {
+        const Motion m = kick_range(p, ft, dt, inv_mass_.data(), inv_inertia_.data(),
+                                    v_half_.data(), omega_half_.data(), begin, end);
+        kick_drift_range(p, ft, dt, inv_mass_.data(), inv_inertia_.data(), v_half_.data(),
+                         omega_half_.data(), begin, end);
+        after_block(begin, end);
+        return m;
     });
 }
 

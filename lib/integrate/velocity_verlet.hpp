@@ -4,6 +4,8 @@
 // kick. Forces are evaluated with the velocities predicted at the new time, v + dt a, so that
 // velocity-dependent forces (dashpots) stay second-order accurate.
 
+#include <functional>
+
 #include "lib/parallel.hpp"
 #include "lib/state/particles.hpp"
 
@@ -39,6 +41,13 @@ class VelocityVerlet {
     void prepare_kick(const Particles& p) { motion_.prepare(p.size()); }
     void kick_team(Particles& p, const ForceTorque& ft, double dt, const Team& team);
     Motion kick_total() const { return motion_.total(); }
+    /// kick_team, then on each of the thread's blocks at once the next step's kick_drift and
+    /// after_block(begin, end): one pass over the spheres for the two, while each block is in
+    /// cache (Simulation::step with then_step). prepare_kick and prepare_drift on one thread
+    /// first. The same bits as kick, then kick_drift.
+    void prepare_drift(const Particles& p);
+    void kick_then_drift_team(Particles& p, ForceTorque& ft, double dt, const Team& team,
+                              const std::function<void(std::size_t, std::size_t)>& after_block);
 
   private:
     /// 1/m and 1/I, cached on first use: masses are constant during a run.

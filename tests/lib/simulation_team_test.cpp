@@ -1,7 +1,7 @@
 // One thread team per step (Simulation::step, TeamForceTerm): running every term and the kick in
-// one team makes the same additions in the same order as evaluating the terms one by one, on
-// any number of threads — while bonds break, the neighbour list is rebuilt and spheres hit each
-// other and the floor.
+// one team (and the next step's drift after it) makes the same additions in the same order as
+// evaluating the terms one by one, on any number of threads, while bonds break, the neighbour
+// list is rebuilt and spheres hit each other and the floor.
 
 #include <algorithm>
 #include <catch2/catch.hpp>
@@ -57,7 +57,9 @@ struct Outcome {
     double total_energy = 0.0;
 };
 
-Outcome run(int threads, bool term_by_term) {
+/// term_by_term: a term that is no TeamForceTerm joins, so the terms run one by one. fused:
+/// every step but the last runs the next one's drift in its team (Simulation::step(true)).
+Outcome run(int threads, bool term_by_term, bool fused = false) {
     set_thread_count(threads);
     Pile pile;
     const ContactMaterial m{1e7, 0.3, 0.5, 0.5};
@@ -75,7 +77,7 @@ Outcome run(int threads, bool term_by_term) {
     Outcome o;
     Simulation sim(pile.p, std::move(terms), 1e-6, 0.0);
     for (int s = 0; s < 400; ++s) {
-        sim.step();
+        sim.step(fused && s + 1 < 400);
         o.most_contacts = std::max(o.most_contacts, contacts->contact_count());
         o.most_wall_contacts = std::max(o.most_wall_contacts, floor->wall_contacts()[0]);
     }
@@ -95,12 +97,15 @@ TEST_CASE("simulation: one thread team per step gives the bits of term-by-term e
     std::vector<Outcome> runs;
     for (const int threads : {1, 2, 3}) runs.push_back(run(threads, false));
     runs.push_back(run(2, true));
+    runs.push_back(run(1, false, true));
+    runs.push_back(run(2, false, true));
     set_thread_count(before);
     const Outcome& a = runs[0];
     std::cout << "[measured] 1,200 spheres, 400 steps: " << a.broken << " bonds broken, up to "
               << a.most_contacts << " contacts and " << a.most_wall_contacts << " floor contacts, "
               << a.builds
-              << " list builds: the same bits in one team on 1, 2 and 3 threads and term by term"
+              << " list builds: the same bits in one team on 1, 2 and 3 threads, term by term, and"
+              << " with the drift in the previous step's team on 1 and 2 threads"
               << "\n";
     CHECK(a.broken >= 5);
     CHECK(a.most_contacts >= 20);
@@ -108,6 +113,9 @@ TEST_CASE("simulation: one thread team per step gives the bits of term-by-term e
     CHECK(a.builds >= 2);
     for (std::size_t k = 1; k < runs.size(); ++k) {
         CHECK(runs[k].broken == a.broken);
+        // The stale check sees every drift. Term by term (k = 3) the contacts see a bond that
+        // broke in the same evaluation, and may rebuild a step earlier than in a team.
+        if (k != 3) CHECK(runs[k].builds == a.builds);
         CHECK(runs[k].p.position == a.p.position);
         CHECK(runs[k].p.velocity == a.p.velocity);
         CHECK(runs[k].p.angular_velocity == a.p.angular_velocity);
