@@ -23,6 +23,17 @@ constexpr double round_off = 1e-13;
 
 const std::vector<FiberMaterial> materials{material_a, material_b};
 
+/// Moves every sphere by up to dx [m], turns it by up to `turn` [rad] about each axis, and sets
+/// it moving at up to v [m/s] and spinning at up to w [rad/s], at random.
+void jostle(Particles& p, Random& rng, double dx, double turn, double v, double w) {
+    for (std::size_t k = 0; k < p.size(); ++k) {
+        p.position[k] += rng.vector(dx);
+        p.orientation[k] = turned(rng.vector(turn), p.orientation[k]);
+        p.velocity[k] = rng.vector(v);
+        p.angular_velocity[k] = rng.vector(w);
+    }
+}
+
 /// A helix of 10 spheres bonded with keep_original_shape on, then deformed and set moving at
 /// random: a stressed, moving fiber.
 struct StressedFiber {
@@ -39,12 +50,7 @@ StressedFiber stressed_fiber(Random& rng) {
     }
     REQUIRE_FALSE(
         create_fiber_bonds(f.p, materials, {0, f.p.size(), false, 1.5e-3, true}, f.bonds));
-    for (std::size_t k = 0; k < f.p.size(); ++k) {
-        f.p.position[k] += rng.vector(0.03e-3);
-        f.p.orientation[k] = turned(rng.vector(0.2), f.p.orientation[k]);
-        f.p.velocity[k] = rng.vector(0.05);
-        f.p.angular_velocity[k] = rng.vector(100.0);
-    }
+    jostle(f.p, rng, 0.03e-3, 0.2, 0.05, 100.0);
     return f;
 }
 
@@ -244,12 +250,7 @@ Network network(Random& rng) {
             n.bonds.add(a, b, n.bonds.rest(0), n.bonds.coeff(0), false);
             if (++links % 7 == 0) n.p.position[b] += Vec3(0.0, 0.25 * s_0, 0.0);  // beyond s_max
         }
-    for (std::size_t k = 0; k < n.p.size(); ++k) {
-        n.p.position[k] += rng.vector(0.02e-3);
-        n.p.orientation[k] = turned(rng.vector(0.1), n.p.orientation[k]);
-        n.p.velocity[k] = rng.vector(0.05);
-        n.p.angular_velocity[k] = rng.vector(50.0);
-    }
+    jostle(n.p, rng, 0.02e-3, 0.1, 0.05, 50.0);
     return n;
 }
 
