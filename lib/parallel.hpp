@@ -104,6 +104,10 @@ class BlockSums {
   public:
     /// Before the team runs (one thread).
     void prepare(std::size_t n) { partial_.resize(block_count(n)); }
+    /// Before a team that adds into the blocks itself (operator[]): every block zero.
+    void reset(std::size_t n) { partial_.assign(block_count(n), T()); }
+    /// Block b's partial, for a thread whose range holds block b.
+    T& operator[](std::size_t b) { return partial_[b]; }
     /// On every thread of the team: partial of block b = body(begin, end) of its own blocks.
     template <class Body>
     void compute(std::size_t n, const Team& team, Body&& body) {

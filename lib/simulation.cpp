@@ -89,8 +89,11 @@ TermEnergy Simulation::evaluate_forces(double dt) {
     return sum;
 }
 
-void Simulation::drift_watch(std::size_t begin, std::size_t end) {
-    for (ForceTerm* w : drift_watchers_) w->after_drift(p_, begin, end);
+std::function<void(std::size_t, std::size_t)> Simulation::start_drift_watch() {
+    for (ForceTerm* w : drift_watchers_) w->before_drift(p_);
+    return [this](std::size_t begin, std::size_t end) {
+        for (ForceTerm* w : drift_watchers_) w->after_drift(p_, begin, end);
+    };
 }
 
 TermEnergy Simulation::evaluate_forces_and_kick(VelocityVerlet::Motion& motion, bool drift_next) {
@@ -111,10 +114,9 @@ TermEnergy Simulation::evaluate_forces_and_kick(VelocityVerlet::Motion& motion, 
         lap(term_seconds[k]);
     }
     integrator_.prepare_kick(p_);
-    const std::function<void(std::size_t, std::size_t)> watch =
-        [this](std::size_t b, std::size_t e) { drift_watch(b, e); };
+    std::function<void(std::size_t, std::size_t)> watch;
     if (drift_next) {
-        for (ForceTerm* w : drift_watchers_) w->before_drift(p_);
+        watch = start_drift_watch();
         integrator_.prepare_drift(p_);
     }
     std::vector<double>& waits = profile_.thread_wait_seconds;
@@ -151,15 +153,10 @@ TermEnergy Simulation::evaluate_forces_and_kick(VelocityVerlet::Motion& motion, 
 
 void Simulation::step(bool then_step) {
     const auto t0 = profiling_ ? Clock::now() : Clock::time_point{};
-    if (drifted_) {
+    if (drifted_)
         drifted_ = false;  // the last step's team did it
-    } else if (drift_watchers_.empty()) {
-        integrator_.kick_drift(p_, ft_, dt_);
-    } else {
-        for (ForceTerm* w : drift_watchers_) w->before_drift(p_);
-        integrator_.kick_drift(
-            p_, ft_, dt_, [this](std::size_t begin, std::size_t end) { drift_watch(begin, end); });
-    }
+    else
+        integrator_.kick_drift(p_, ft_, dt_, start_drift_watch());
     ++steps_;
     time_ = static_cast<double>(steps_) * dt_;  // no accumulated round-off
     if (profiling_) profile_.integration_seconds += seconds(t0, Clock::now());

@@ -2,6 +2,7 @@
 // The time loop of one run: the assembled force terms, the integrator, the energy balance and
 // the divergence check (DESIGN.md §1, §5). Writers read it; they never change it.
 
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -77,8 +78,9 @@ class Simulation {
     /// The forces and the second kick in one thread team (when every term is a TeamForceTerm).
     /// drift_next: then also the next step's kick_drift, block by block after the kick.
     TermEnergy evaluate_forces_and_kick(VelocityVerlet::Motion& motion, bool drift_next);
-    /// The drift watchers' after_drift on spheres [begin, end).
-    void drift_watch(std::size_t begin, std::size_t end);
+    /// The drift watchers' before_drift; returns what the drift calls on each block after it
+    /// (their after_drift).
+    std::function<void(std::size_t, std::size_t)> start_drift_watch();
     void check();
 
     Particles& p_;

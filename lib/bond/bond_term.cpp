@@ -163,7 +163,7 @@ class CohesionFiberBondTerm final : public TeamForceTerm {
     }
     TermEnergy finish() override {
         partials_.apply_breaks(bonds_);
-        return partials_.total();
+        return partials_.energy.total();
     }
 
     std::vector<TimeStepLimit> time_step_limits(const Particles& p) const override {
@@ -179,15 +179,9 @@ class CohesionFiberBondTerm final : public TeamForceTerm {
 }  // namespace
 
 void BondPartials::prepare(std::size_t spheres, std::size_t team) {
-    energy.assign(block_count(spheres), TermEnergy{});
+    energy.reset(spheres);
     broken.resize(std::max<std::size_t>(team, 1));
     for (auto& b : broken) b.clear();
-}
-
-TermEnergy BondPartials::total() const {
-    TermEnergy sum;
-    for (const TermEnergy& e : energy) sum += e;
-    return sum;
 }
 
 void BondPartials::apply_breaks(Bonds& bonds) {
@@ -224,7 +218,7 @@ TermEnergy accumulate_bond_forces(const Particles& p, Bonds& bonds, ForceTorque&
         accumulate_bond_forces_team<Bending, Damping>(p, bonds, schedule, out, ft, t);
     });
     out.apply_breaks(bonds);
-    return out.total();
+    return out.energy.total();
 }
 
 template TermEnergy accumulate_bond_forces<false, false>(const Particles&, Bonds&, ForceTorque&);

@@ -16,13 +16,11 @@ namespace fiberdem {
 /// order, and per thread the bonds that broke (s > s_max), marked only after the team, so that
 /// every thread reads the same intact flags during it.
 struct BondPartials {
-    std::vector<TermEnergy> energy;
+    BlockSums<TermEnergy> energy;  ///< total(): the energy, in block order
     std::vector<std::vector<std::uint32_t>> broken;
 
     /// Before the team: zeroes the sums for `spheres` spheres and a team of `team`.
     void prepare(std::size_t spheres, std::size_t team);
-    /// After the team: the energy, in block order.
-    TermEnergy total() const;
     /// After the team: marks the bonds that broke in it.
     void apply_breaks(Bonds& bonds);
 };

@@ -91,10 +91,6 @@ FIBERDEM_HOT_LOOP VelocityVerlet::Motion kick_range(Particles& p, const ForceTor
 
 }  // namespace
 
-void VelocityVerlet::kick_drift(Particles& p, ForceTorque& ft, double dt) {
-    kick_drift(p, ft, dt, [](std::size_t, std::size_t) {});
-}
-
 void VelocityVerlet::prepare_drift(const Particles& p) {
     cache_inverse_masses(p);
     v_half_.resize(p.size());

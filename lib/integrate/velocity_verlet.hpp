@@ -14,10 +14,9 @@ namespace fiberdem {
 class VelocityVerlet {
   public:
     /// First half: half kick and drift of every free sphere; leaves the predicted velocities in
-    /// p.velocity and p.angular_velocity for the force evaluation, and ft zeroed for it.
-    void kick_drift(Particles& p, ForceTorque& ft, double dt);
-    /// The same, calling after_block(begin, end) on each block of spheres right after it has
-    /// moved, on the thread that moved it.
+    /// p.velocity and p.angular_velocity for the force evaluation, and ft zeroed for it. Calls
+    /// after_block(begin, end) on each block of spheres right after it has moved, on the thread
+    /// that moved it.
     void kick_drift(Particles& p, ForceTorque& ft, double dt,
                     const std::function<void(std::size_t, std::size_t)>& after_block);
 
