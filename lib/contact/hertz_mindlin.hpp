@@ -104,28 +104,29 @@ struct ContactResult {
 
     // Tangential history: onto the current tangent plane (keeping its length), then advance.
     // The spring's energy at the previous step, with the stiffness at the previous overlap
-    // delta + v_n dt, closes the energy balance below.
-    const double xi_len = xi.norm();
+    // delta + v_n dt, closes the energy balance below. Squared lengths throughout: the common
+    // path (sticking) takes one square root here, not four, and no division but the ratio's.
+    const double xi_len2 = xi.squaredNorm();
     const double U_t_old = dt > 0.0 ? 0.5 * 8.0 * c.G_star *
                                           std::sqrt(c.R_star * std::max(0.0, k.delta + v_n * dt)) *
-                                          sqr(xi_len)
+                                          xi_len2
                                     : 0.0;
     xi -= xi.dot(k.n) * k.n;
-    const double xi_proj = xi.norm();
-    if (xi_proj > 0.0) xi *= xi_len / xi_proj;
+    const double xi_proj2 = xi.squaredNorm();
+    if (xi_proj2 > 0.0) xi *= std::sqrt(xi_len2 / xi_proj2);
     xi += v_t * dt;
 
     Vec3 F_t = -k_t * xi - gamma_t * v_t;
     const double F_t_max = c.mu * F_n;
-    const double F_t_len = F_t.norm();
-    const bool sliding = F_t_len > F_t_max;
+    const double F_t_len2 = F_t.squaredNorm();
+    const bool sliding = F_t_len2 > F_t_max * F_t_max;
     if (sliding) {
         // Sliding: the force is capped at Coulomb (dashpot included), and the spring saturates:
         // it keeps its direction and holds at most the capped force. (LIGGGHTS caps only the
         // spring and lets the dashpot exceed mu F_n; resetting the spring to the whole capped
         // force instead would, at a small overlap where the dashpot dominates, stretch it to
         // mu F_n / k_t ~ delta^(-1/4).)
-        F_t *= F_t_max / F_t_len;
+        F_t *= F_t_max / std::sqrt(F_t_len2);
         const double xi_len_now = xi.norm();
         if (k_t * xi_len_now > F_t_max) xi *= F_t_max / (k_t * xi_len_now);
     }

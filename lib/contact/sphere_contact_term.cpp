@@ -81,7 +81,10 @@ FIBERDEM_HOT_LOOP SphereContactTerm::Partial contact_rows(
             const double r_sum = r_i + p.radius[j];
             const double dist2 = d.squaredNorm();
             if (dist2 >= r_sum * r_sum) {
-                c.history[k] = Vec3::Zero();  // the contact opened: its history is gone
+                // The contact opened: its history is gone. Most listed pairs are apart and
+                // their history zero already: a store would dirty its cache line for nothing.
+                Vec3& xi = c.history[k];
+                if (xi.x() != 0.0 || xi.y() != 0.0 || xi.z() != 0.0) xi.setZero();
                 continue;
             }
             const double dist = std::sqrt(dist2);
