@@ -31,10 +31,12 @@ inline Quat quat_from_rotation_vector(const Vec3& phi) {
     double c, s_over_angle;
     if (angle2 < 3.6e-3) {
         // Multiplications by the reciprocals, not divisions: this runs for every sphere and step.
-        const double h2 = 0.25 * angle2;
-        c = 1.0 - 0.5 * h2 * (1.0 - (1.0 / 12.0) * h2 * (1.0 - (1.0 / 30.0) * h2));
+        // Two halves of each polynomial in parallel (Estrin), not one chain (Horner): this is
+        // on the longest dependency chain of the sphere update.
+        const double h2 = 0.25 * angle2, h4 = h2 * h2;
+        c = (1.0 - 0.5 * h2) + h4 * ((1.0 / 24.0) - (1.0 / 720.0) * h2);
         s_over_angle =
-            0.5 * (1.0 - (1.0 / 6.0) * h2 * (1.0 - (1.0 / 20.0) * h2 * (1.0 - (1.0 / 42.0) * h2)));
+            0.5 * ((1.0 - (1.0 / 6.0) * h2) + h4 * ((1.0 / 120.0) - (1.0 / 5040.0) * h2));
     } else {
         const double angle = std::sqrt(angle2);
         c = std::cos(0.5 * angle);

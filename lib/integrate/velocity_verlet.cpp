@@ -45,11 +45,13 @@ FIBERDEM_HOT_LOOP void kick_drift_range(Particles& p, ForceTorque& ft, double dt
         omega_half[i] = wh;
         x[i] += dt * vh;
         // Isotropic inertia: omega is constant during the drift, so the rotation is exact.
-        Quat q = quat_from_rotation_vector(dt * wh) * q_of[i];
         // |q|^2 = 1 + O(1e-16): one Newton step for 1/|q| renormalises to round-off without a
-        // square root or a division.
-        q.coeffs() *= 1.5 - 0.5 * q.squaredNorm();
-        q_of[i] = q;
+        // square root or a division. It is applied to the old orientation, before the rotation
+        // (which keeps the norm to round-off), so that it runs beside the rotation's series
+        // rather than after the product: 12 % of the sphere update (docs/performance.md).
+        Quat q_old = q_of[i];
+        q_old.coeffs() *= 1.5 - 0.5 * q_old.squaredNorm();
+        q_of[i] = quat_from_rotation_vector(dt * wh) * q_old;
         v[i] = vh + h * a;
         omega[i] = wh + h * alpha;
     }
