@@ -65,6 +65,11 @@ struct ContactKinematics {
     double delta;  ///< overlap [m], > 0 in contact
     Vec3 n;        ///< unit normal, from b towards a
     Vec3 v_rel;    ///< velocity of a's contact point relative to b's [m/s]
+    /// n times any positive length l, and l^2: for two spheres the centre difference, from which
+    /// n is made. The history's rotation uses it, so that it need not wait for n's square root
+    /// and division (the longest chain of the contact).
+    Vec3 n_long = n;
+    double n_long2 = 1.0;
 };
 
 struct ContactResult {
@@ -111,10 +116,14 @@ struct ContactResult {
                                           std::sqrt(c.R_star * std::max(0.0, k.delta + v_n * dt)) *
                                           xi_len2
                                     : 0.0;
-    xi -= xi.dot(k.n) * k.n;
-    const double xi_proj2 = xi.squaredNorm();
-    if (xi_proj2 > 0.0) xi *= std::sqrt(xi_len2 / xi_proj2);
-    xi += v_t * dt;
+    // Its part along the normal is (xi . n_long) / l^2 n_long; what remains has the squared
+    // length proj2 / l^2. A history that turned by more than 89.9 degrees in one step keeps no
+    // direction worth rescaling: it is dropped.
+    const double xi_l = xi.dot(k.n_long);
+    const double len2_l2 = xi_len2 * k.n_long2;
+    const double proj2 = len2_l2 - xi_l * xi_l;
+    const double keep = proj2 > 1e-6 * len2_l2 ? std::sqrt(len2_l2 / proj2) : 0.0;
+    xi = keep * (xi - (xi_l / k.n_long2) * k.n_long) + v_t * dt;
 
     Vec3 F_t = -k_t * xi - gamma_t * v_t;
     const double F_t_max = c.mu * F_n;

@@ -109,8 +109,8 @@ FIBERDEM_HOT_LOOP SphereContactTerm::Partial contact_rows(
             const HertzMindlinCoefficients coeff{
                 pair.Y_star, pair.G_star, r_i * p.radius[j] * m_sum * q,
                 m_star,      pair.beta,   pair.mu};
-            const ContactResult r =
-                hertz_mindlin(coeff, ContactKinematics{delta, n_ji, v_rel}, c.history[k], dt);
+            const ContactResult r = hertz_mindlin(
+                coeff, ContactKinematics{delta, n_ji, v_rel, d, dist2}, c.history[k], dt);
             force_i += r.force_on_a;
             torque_i += arm_i.cross(r.force_on_a);
             const Vec3 torque_j = r.force_on_a.cross(arm_j);
