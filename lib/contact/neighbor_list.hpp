@@ -50,10 +50,19 @@ class NeighborList {
         }
     }
 
-    /// Frees the previous list once carry_over is done with it.
+    /// Frees the previous list once carry_over is done with it. (A new empty vector, not `= {}`,
+    /// which assigns an empty initializer list and keeps the capacity.)
     void release_previous() {
-        old_row_start_ = {};
-        old_partner_ = {};
+        old_row_start_ = std::vector<std::int32_t>();
+        old_partner_ = std::vector<std::int32_t>();
+    }
+
+    /// Bytes the list holds (capacities, not sizes): between builds, once release_previous has
+    /// run, only the current list and the positions at its build.
+    std::size_t held_bytes() const {
+        return sizeof(std::int32_t) * (row_start_.capacity() + partner_.capacity() +
+                                       old_row_start_.capacity() + old_partner_.capacity()) +
+               sizeof(Eigen::Vector3f) * x_at_build_.capacity();
     }
 
     double skin() const { return skin_; }

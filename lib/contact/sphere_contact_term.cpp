@@ -43,7 +43,7 @@ void SphereContactTerm::rebuild(const Particles& p) {
     list_.carry_over(old_history_, history_, Vec3(Vec3::Zero()));
     // The previous list is needed only for the carry-over: give its memory back (28 bytes per
     // pair) rather than hold two lists between rebuilds.
-    old_history_ = {};
+    old_history_ = std::vector<Vec3>();  // not `= {}`, which keeps the capacity
     list_.release_previous();
     broken_at_build_ = bonds_ != nullptr ? bonds_->broken : 0;
 }

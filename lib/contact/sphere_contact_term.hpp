@@ -52,6 +52,10 @@ class SphereContactTerm final : public TeamForceTerm {
     /// Largest overlap of the last evaluation [m].
     double max_overlap() const { return max_overlap_; }
     const NeighborList& neighbor_list() const { return list_; }
+    /// Bytes the list and the tangential histories hold between steps (capacities).
+    std::size_t held_bytes() const {
+        return list_.held_bytes() + sizeof(Vec3) * (history_.capacity() + old_history_.capacity());
+    }
     /// Wall time spent rebuilding the neighbour list so far [s].
     double rebuild_seconds() const { return rebuild_seconds_; }
     /// Tangential history of listed pair k (as in neighbor_list().partner()) [m].

@@ -386,6 +386,36 @@ TEST_CASE("sphere contacts: the tangential history survives neighbour-list rebui
     CHECK(max_diff == 0.0);
 }
 
+TEST_CASE("sphere contacts: between rebuilds only the current list and its histories are held",
+          "[contact][memory]") {
+    // A rebuild needs the previous list and histories for the carry-over, and must give their
+    // memory back after it: 28 bytes per listed pair, a tenth of a fiber pile's memory. Assigning
+    // `= {}` to a vector keeps its capacity, which this catches.
+    Particles p = scattered_spheres();
+    std::vector<std::unique_ptr<ForceTerm>> terms;
+    terms.push_back(contacts({material(0.5, 0.5), material(0.8, 0.3)}, nullptr, 4e-6));
+    auto* term = static_cast<SphereContactTerm*>(terms[0].get());
+    Simulation sim(p, std::move(terms), 2e-7, 0.0);
+    const NeighborList& list = term->neighbor_list();
+    const std::size_t n = p.size();
+    std::size_t most_pairs = 0, most_held = 0, wrong = 0;
+    for (int s = 0; s < 300; ++s) {
+        sim.step();
+        // Row starts, partners and the positions at the build (float), one history per pair.
+        const std::size_t pairs = list.pair_count();
+        const std::size_t expected = 4 * (n + 1) + 4 * pairs + 12 * n + 24 * pairs;
+        wrong += term->held_bytes() != expected ? 1 : 0;
+        most_pairs = std::max(most_pairs, pairs);
+        most_held = std::max(most_held, term->held_bytes());
+    }
+    std::cout << "[measured] " << list.builds() << " builds, up to " << most_pairs << " pairs and "
+              << most_held << " bytes held, " << wrong
+              << " steps holding more than the current list\n";
+    CHECK(list.builds() > 10);
+    CHECK(most_pairs > 500);
+    CHECK(wrong == 0);
+}
+
 TEST_CASE("sphere contacts: bonded neighbours exert no contact force; a broken bond's pair does",
           "[contact][bond]") {
     // Two spheres bonded at s_0 = 1.5 r: they overlap by 0.5 r, but the bond models them.
