@@ -5,17 +5,23 @@
 #include <cmath>
 #include <limits>
 
+#include "lib/cpu_dispatch.hpp"
 #include "lib/parallel.hpp"
 
 namespace fiberdem {
 
-bool NeighborList::moved_far(const Particles& p, std::size_t begin, std::size_t end) const {
-    bool any = false;
-    for (std::size_t i = begin; i < end; ++i) {
-        const Vec3 moved = p.position[i] - origin_ - x_at_build_[i].cast<double>();
-        any = any || moved.squaredNorm() > allowed2_;
-    }
-    return any;
+FIBERDEM_HOT_LOOP bool NeighborList::moved_far(const Particles& p, std::size_t begin,
+                                               std::size_t end) const {
+    // Every sphere of the block, with no early exit: a branch per sphere would keep the loop
+    // from being vectorised, and a block is 512 spheres.
+    const Vec3* __restrict x = p.position.data();
+    const Eigen::Vector3f* __restrict x0 = x_at_build_.data();
+    const Vec3 origin = origin_;
+    const double allowed2 = allowed2_;
+    int far = 0;
+    for (std::size_t i = begin; i < end; ++i)
+        far |= (x[i] - origin - x0[i].cast<double>()).squaredNorm() > allowed2 ? 1 : 0;
+    return far != 0;
 }
 
 bool NeighborList::stale(const Particles& p) const {
