@@ -6,3 +6,7 @@ find_package(Threads REQUIRED)
 add_executable(fiberdem_peak peak/peak.cpp)
 target_compile_options(fiberdem_peak PRIVATE -O2)
 target_link_libraries(fiberdem_peak PRIVATE Threads::Threads fiberdem_warnings)
+
+# fiberdem_sphere_update: the integrator alone, ns per sphere-step against N (bench/README.md).
+add_executable(fiberdem_sphere_update kernels/sphere_update.cpp)
+target_link_libraries(fiberdem_sphere_update PRIVATE fiberdem_lib fiberdem_warnings)
