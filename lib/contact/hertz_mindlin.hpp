@@ -110,7 +110,7 @@ struct ContactResult {
     // Tangential history: onto the current tangent plane (keeping its length), then advance.
     // The spring's energy at the previous step, with the stiffness at the previous overlap
     // delta + v_n dt, closes the energy balance below. Squared lengths throughout: the common
-    // path (sticking) takes one square root here, not four, and no division but the ratio's.
+    // path (sticking) takes two square roots here, not four.
     const double xi_len2 = xi.squaredNorm();
     const double U_t_old = dt > 0.0 ? 0.5 * 8.0 * c.G_star *
                                           std::sqrt(c.R_star * std::max(0.0, k.delta + v_n * dt)) *
