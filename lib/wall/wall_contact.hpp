@@ -3,8 +3,6 @@
 // Hertz–Mindlin evaluation for every kind of wall, so that a triangulated plane and the analytic
 // plane give the same forces to round-off (docs/contact_model.md).
 
-#include <limits>
-
 #include "lib/contact/hertz_mindlin.hpp"
 #include "lib/state/particles.hpp"
 #include "lib/wall/wall_motion.hpp"
@@ -27,7 +25,6 @@ inline WallContactOutcome wall_contact(const HertzMindlinPair& pair, const Parti
                                        std::size_t i, double delta, const Vec3& n,
                                        const WallMotion& motion, double time, Vec3& xi, double dt,
                                        ForceTorque& ft) {
-    constexpr double inf = std::numeric_limits<double>::infinity();
     const Vec3 arm = -(p.radius[i] - 0.5 * delta) * n;
     Vec3 v_rel = p.velocity[i] + p.angular_velocity[i].cross(arm);
     Vec3 v_wall = Vec3::Zero();
@@ -35,7 +32,10 @@ inline WallContactOutcome wall_contact(const HertzMindlinPair& pair, const Parti
         v_wall = motion.point_velocity(p.position[i] + arm, time);
         v_rel -= v_wall;
     }
-    const auto c = HertzMindlinCoefficients::from(pair, p.radius[i], inf, p.mass[i], inf);
+    // A wall is infinitely large and heavy: R* = r and m* = m, without the four divisions of
+    // HertzMindlinCoefficients::from(pair, r, inf, m, inf) (which gives the same to round-off).
+    const HertzMindlinCoefficients c{pair.Y_star, pair.G_star, p.radius[i],
+                                     p.mass[i],   pair.beta,   pair.mu};
     const ContactResult r = hertz_mindlin(c, ContactKinematics{delta, n, v_rel}, xi, dt);
     ft.force[i] += r.force_on_a;
     ft.torque[i] += arm.cross(r.force_on_a);
