@@ -15,10 +15,11 @@
 namespace fiberdem {
 
 struct BondSchedule {
-    /// Bonds are evaluated in groups of this many consecutive bonds (group g: bonds 4g ... 4g+3),
-    /// one Lanes evaluation each: a group is evaluated the same way whichever thread does it, so
-    /// a bond shared by two threads gives both the same bits.
-    static constexpr std::size_t group = 4;
+    /// Bonds are evaluated in groups of this many consecutive bonds (group g: bonds 8g ... 8g+7),
+    /// one evaluation in eight lanes or two in four (lib/bond/bond_term.cpp): a group is
+    /// evaluated the same way whichever thread does it, so a bond shared by two threads gives
+    /// both the same bits.
+    static constexpr std::size_t group = 8;
 
     std::size_t spheres = 0;  ///< the sphere count the ranges were made for
     std::size_t team = 0;     ///< the team size they were made for

@@ -78,15 +78,16 @@ class BondSink {
     TermEnergy sum_;
 };
 
-/// The groups [g_begin, g_end) of BondSchedule::group bonds, in order. A group of four intact
-/// bonds of one kind is evaluated in Lanes (one SIMD instruction per four bonds' operation),
-/// any other bond by the scalar kernel; which, depends on the bonds only, so that every thread
-/// that evaluates a bond gets the same bits. The results go bond by bond, in bond order, to
-/// the sink. Bonds are only read: one that breaks is reported to the sink and marked after
-/// the team (BondPartials::apply_breaks).
-template <bool Bending, bool Damping>
-FIBERDEM_HOT_LOOP void bond_groups(const Particles& p, const Bonds& bonds, std::size_t g_begin,
-                                   std::size_t g_end, BondSink& sink) {
+/// The groups [g_begin, g_end) of BondSchedule::group bonds, in order, each as runs of L::width
+/// bonds. A run of intact bonds of one kind is evaluated in L (one SIMD instruction per run's
+/// operation), any other bond by the scalar kernel; which, depends on the bonds only, so that
+/// every thread that evaluates a bond gets the same bits. The results go bond by bond, in bond
+/// order, to the sink. Bonds are only read: one that breaks is reported to the sink and marked
+/// after the team (BondPartials::apply_breaks).
+template <bool Bending, bool Damping, class L>
+[[gnu::always_inline]] inline void bond_groups_of(const Particles& p, const Bonds& bonds,
+                                                  std::size_t g_begin, std::size_t g_end,
+                                                  BondSink& sink) {
     auto one = [&](std::size_t b) {
         if (!bonds.intact[b]) return;
         const BondResult r = evaluate<Bending, Damping, false>(bonds.coeff(b), bonds.rest(b),
@@ -94,13 +95,12 @@ FIBERDEM_HOT_LOOP void bond_groups(const Particles& p, const Bonds& bonds, std::
         if (r.broken) return sink.breaks(b);
         sink.add(b, r.force_on_j, r.torque_on_i, r.torque_on_j, r.energy, r.dissipation);
     };
-    constexpr int W = Lanes::width;
-    static_assert(W == BondSchedule::group);
+    constexpr std::size_t W = L::width;
+    static_assert(BondSchedule::group % W == 0);
     const std::size_t n = bonds.size();
-    for (std::size_t g = g_begin; g < g_end; ++g) {
-        const std::size_t b = g * W;
+    for (std::size_t b = g_begin * BondSchedule::group; b < g_end * BondSchedule::group; b += W) {
         bool same = b + W <= n;
-        for (int k = 0; same && k < W; ++k)
+        for (std::size_t k = 0; same && k < W; ++k)
             same = bonds.intact[b + k] && bonds.kind[b + k] == bonds.kind[b];
         if (!same) {
             for (std::size_t k = b; k < std::min(n, b + W); ++k) one(k);
@@ -108,32 +108,75 @@ FIBERDEM_HOT_LOOP void bond_groups(const Particles& p, const Bonds& bonds, std::
         }
         const std::int32_t* i = &bonds.i[b];
         const std::int32_t* j = &bonds.j[b];
-        const BondEndsOf<Lanes> e{lanes3([&](int k) { return p.position[i[k]]; }),
-                                  lanes3([&](int k) { return p.position[j[k]]; }),
-                                  lanes3([&](int k) { return p.velocity[i[k]]; }),
-                                  lanes3([&](int k) { return p.velocity[j[k]]; }),
-                                  lanes3([&](int k) { return p.angular_velocity[i[k]]; }),
-                                  lanes3([&](int k) { return p.angular_velocity[j[k]]; }),
-                                  lanes_q([&](int k) { return p.orientation[i[k]]; }),
-                                  lanes_q([&](int k) { return p.orientation[j[k]]; })};
-        const BondRestOf<Lanes> rest{lanes3([&](int k) { return bonds.rest(b + k).a_i; }),
-                                     lanes3([&](int k) { return bonds.rest(b + k).a_j; }),
-                                     lanes_q([&](int k) { return bonds.rest(b + k).q_rel0; }),
-                                     lanes([&](int k) { return bonds.rest(b + k).l_i; }),
-                                     lanes([&](int k) { return bonds.rest(b + k).l_j; }),
-                                     lanes([&](int k) { return bonds.rest(b + k).s_0; }),
-                                     lanes([&](int k) { return bonds.rest(b + k).f_i; })};
+        const BondEndsOf<L> e{lanes3<L>([&](int k) { return p.position[i[k]]; }),
+                              lanes3<L>([&](int k) { return p.position[j[k]]; }),
+                              lanes3<L>([&](int k) { return p.velocity[i[k]]; }),
+                              lanes3<L>([&](int k) { return p.velocity[j[k]]; }),
+                              lanes3<L>([&](int k) { return p.angular_velocity[i[k]]; }),
+                              lanes3<L>([&](int k) { return p.angular_velocity[j[k]]; }),
+                              lanes_q<L>([&](int k) { return p.orientation[i[k]]; }),
+                              lanes_q<L>([&](int k) { return p.orientation[j[k]]; })};
+        const BondRestOf<L> rest{lanes3<L>([&](int k) { return bonds.rest(b + k).a_i; }),
+                                 lanes3<L>([&](int k) { return bonds.rest(b + k).a_j; }),
+                                 lanes_q<L>([&](int k) { return bonds.rest(b + k).q_rel0; }),
+                                 lanes<L>([&](int k) { return bonds.rest(b + k).l_i; }),
+                                 lanes<L>([&](int k) { return bonds.rest(b + k).l_j; }),
+                                 lanes<L>([&](int k) { return bonds.rest(b + k).s_0; }),
+                                 lanes<L>([&](int k) { return bonds.rest(b + k).f_i; })};
         const BondCoefficients& c = bonds.coeff(b);
-        const BondResultOf<Lanes> r = evaluate<Bending, Damping, false>(c, rest, e);
-        for (int k = 0; k < W; ++k) {
-            if (r.length[k] > c.s_max) {
+        const BondResultOf<L> r = evaluate<Bending, Damping, false>(c, rest, e);
+        for (std::size_t k = 0; k < W; ++k) {
+            const int lane_k = static_cast<int>(k);
+            if (r.length[lane_k] > c.s_max) {
                 sink.breaks(b + k);
                 continue;
             }
-            sink.add(b + k, lane(r.force_on_j, k), lane(r.torque_on_i, k), lane(r.torque_on_j, k),
-                     r.energy[k], r.dissipation[k]);
+            sink.add(b + k, lane(r.force_on_j, lane_k), lane(r.torque_on_i, lane_k),
+                     lane(r.torque_on_j, lane_k), r.energy[lane_k], r.dissipation[lane_k]);
         }
     }
+}
+
+/// Four lanes, for any x86-64 (and for AVX2 and AVX-512 in the clones, lib/cpu_dispatch.hpp).
+template <bool Bending, bool Damping>
+FIBERDEM_HOT_LOOP void bond_groups_4(const Particles& p, const Bonds& bonds, std::size_t g_begin,
+                                     std::size_t g_end, BondSink& sink) {
+    bond_groups_of<Bending, Damping, LanesOf<4>>(p, bonds, g_begin, g_end, sink);
+}
+
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(FIBERDEM_NATIVE)
+/// Eight lanes, one AVX-512 instruction per operation, whose 32 registers hold them: 9 % faster
+/// than four lanes there, 8 % slower than four with AVX2 (docs/performance.md).
+template <bool Bending, bool Damping>
+__attribute__((target("arch=x86-64-v4"), flatten)) void bond_groups_8(const Particles& p,
+                                                                      const Bonds& bonds,
+                                                                      std::size_t g_begin,
+                                                                      std::size_t g_end,
+                                                                      BondSink& sink) {
+    bond_groups_of<Bending, Damping, LanesOf<8>>(p, bonds, g_begin, g_end, sink);
+}
+
+/// Whether this CPU runs x86-64-v4 code (AVX-512 F, BW, CD, DQ, VL): asked once.
+bool eight_lanes() {
+    static const bool yes =
+        __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&
+        __builtin_cpu_supports("avx512cd") && __builtin_cpu_supports("avx512dq") &&
+        __builtin_cpu_supports("avx512vl");
+    return yes;
+}
+#endif
+
+/// The groups [g_begin, g_end) in the lanes this CPU runs fastest. A machine always takes the
+/// same width, so every thread gets the same bits.
+template <bool Bending, bool Damping>
+void bond_groups(const Particles& p, const Bonds& bonds, std::size_t g_begin, std::size_t g_end,
+                 BondSink& sink) {
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(FIBERDEM_NATIVE)
+    if (eight_lanes()) return bond_groups_8<Bending, Damping>(p, bonds, g_begin, g_end, sink);
+#elif defined(__AVX512F__) && defined(__AVX512VL__)
+    return bond_groups_of<Bending, Damping, LanesOf<8>>(p, bonds, g_begin, g_end, sink);
+#endif
+    bond_groups_4<Bending, Damping>(p, bonds, g_begin, g_end, sink);
 }
 
 template <bool Bending, bool Damping>

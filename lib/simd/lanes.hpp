@@ -1,73 +1,97 @@
 #pragma once
-// Four doubles that act as one number: the bond loop runs its kernel (cohesion_fiber_bond.hpp)
-// on four bonds at once with Lanes as the scalar of Eigen's vectors and quaternions. Every
-// operation is a loop over the four lanes, which the compiler turns into one AVX instruction
-// (two SSE2 ones on the portable build); lane k is exactly bond k's arithmetic.
+// W doubles that act as one number: the bond loop runs its kernel (cohesion_fiber_bond.hpp) on
+// W bonds at once with LanesOf<W> as the scalar of Eigen's vectors and quaternions. Every
+// operation is a loop over the lanes, which the compiler turns into one vector instruction for
+// four lanes with AVX (two with SSE2) and for eight with AVX-512; lane k is exactly bond k's
+// arithmetic.
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cmath>
+#include <utility>
 
 namespace fiberdem {
 
-struct Lanes {
-    static constexpr int width = 4;
-    // A GCC vector: every operator is one vector instruction (AVX) or two (SSE2), never a loop
-    // the optimiser might keep scalar.
-    using Vector = double __attribute__((vector_size(32)));
+/// GCC vectors of W doubles (spelled out per W: GCC drops vector_size on a dependent type).
+template <int W>
+struct VectorOf;
+template <>
+struct VectorOf<4> {
+    using type = double __attribute__((vector_size(32)));
+};
+template <>
+struct VectorOf<8> {
+    using type = double __attribute__((vector_size(64)));
+};
+
+template <int W>
+struct LanesOf {
+    static constexpr int width = W;
+    // A GCC vector: every operator is one vector instruction (or a few on narrower hardware),
+    // never a loop the optimiser might keep scalar.
+    using Vector = typename VectorOf<W>::type;
     Vector v;
 
-    Lanes() = default;
-    Lanes(double x) : v{x, x, x, x} {}  // NOLINT: implicit, so that literals and coefficients mix
-    explicit Lanes(Vector x) : v(x) {}
+    LanesOf() = default;
+    // NOLINTNEXTLINE: implicit, so that literals and coefficients mix
+    LanesOf(double x) : v(Vector{} + x) {}
+    explicit LanesOf(Vector x) : v(x) {}
     double operator[](int k) const { return v[k]; }
     void set(int k, double x) { v[k] = x; }
 
-    Lanes& operator+=(const Lanes& o) {
+    LanesOf& operator+=(const LanesOf& o) {
         v += o.v;
         return *this;
     }
-    Lanes& operator-=(const Lanes& o) {
+    LanesOf& operator-=(const LanesOf& o) {
         v -= o.v;
         return *this;
     }
-    Lanes& operator*=(const Lanes& o) {
+    LanesOf& operator*=(const LanesOf& o) {
         v *= o.v;
         return *this;
     }
-    Lanes& operator/=(const Lanes& o) {
+    LanesOf& operator/=(const LanesOf& o) {
         v /= o.v;
         return *this;
     }
-    friend Lanes operator+(const Lanes& a, const Lanes& b) { return Lanes(a.v + b.v); }
-    friend Lanes operator-(const Lanes& a, const Lanes& b) { return Lanes(a.v - b.v); }
-    friend Lanes operator*(const Lanes& a, const Lanes& b) { return Lanes(a.v * b.v); }
-    friend Lanes operator/(const Lanes& a, const Lanes& b) { return Lanes(a.v / b.v); }
-    friend Lanes operator-(const Lanes& a) { return Lanes(-a.v); }
-    friend Lanes sqrt(const Lanes& a) {
-        return Lanes(
-            Vector{std::sqrt(a.v[0]), std::sqrt(a.v[1]), std::sqrt(a.v[2]), std::sqrt(a.v[3])});
+    friend LanesOf operator+(const LanesOf& a, const LanesOf& b) { return LanesOf(a.v + b.v); }
+    friend LanesOf operator-(const LanesOf& a, const LanesOf& b) { return LanesOf(a.v - b.v); }
+    friend LanesOf operator*(const LanesOf& a, const LanesOf& b) { return LanesOf(a.v * b.v); }
+    friend LanesOf operator/(const LanesOf& a, const LanesOf& b) { return LanesOf(a.v / b.v); }
+    friend LanesOf operator-(const LanesOf& a) { return LanesOf(-a.v); }
+    friend LanesOf sqrt(const LanesOf& a) {
+        return sqrt_of(a, std::make_integer_sequence<int, W>{});
+    }
+
+  private:
+    template <int... K>
+    static LanesOf sqrt_of(const LanesOf& a, std::integer_sequence<int, K...>) {
+        return LanesOf(Vector{std::sqrt(a.v[K])...});
     }
 };
+
+/// Four lanes: one AVX instruction per operation.
+using Lanes = LanesOf<4>;
 
 }  // namespace fiberdem
 
 namespace Eigen {
 
-template <>
-struct NumTraits<fiberdem::Lanes> : GenericNumTraits<double> {
-    using Real = fiberdem::Lanes;
-    using NonInteger = fiberdem::Lanes;
+template <int W>
+struct NumTraits<fiberdem::LanesOf<W>> : GenericNumTraits<double> {
+    using Real = fiberdem::LanesOf<W>;
+    using NonInteger = fiberdem::LanesOf<W>;
     using Literal = double;
-    using Nested = fiberdem::Lanes;
+    using Nested = fiberdem::LanesOf<W>;
     enum {
         IsComplex = 0,
         IsInteger = 0,
         IsSigned = 1,
         RequireInitialization = 0,
-        ReadCost = 4,
-        AddCost = 4,
-        MulCost = 4
+        ReadCost = W,
+        AddCost = W,
+        MulCost = W
     };
 };
 
@@ -75,25 +99,33 @@ struct NumTraits<fiberdem::Lanes> : GenericNumTraits<double> {
 
 namespace fiberdem {
 
-/// Four items' values as one: component c of lane k is x(k)[c]. Built from whole vectors, not
+namespace detail {
+template <class L, class Get, int... K>
+[[gnu::always_inline]] inline L lanes_of(Get&& x, std::integer_sequence<int, K...>) {
+    return L(typename L::Vector{x(K)...});
+}
+}  // namespace detail
+
+/// W items' values as one: component c of lane k is x(k)[c]. Built from whole vectors, not
 /// lane by lane, which would make every lane a store and a reload.
-template <class Get>
-[[gnu::always_inline]] inline Lanes lanes(Get&& x) {
-    return Lanes(Lanes::Vector{x(0), x(1), x(2), x(3)});
+template <class L = Lanes, class Get>
+[[gnu::always_inline]] inline L lanes(Get&& x) {
+    return detail::lanes_of<L>(x, std::make_integer_sequence<int, L::width>{});
 }
-template <class Get>
-[[gnu::always_inline]] inline Eigen::Matrix<Lanes, 3, 1> lanes3(Get&& x) {
-    return {lanes([&](int k) { return x(k)[0]; }), lanes([&](int k) { return x(k)[1]; }),
-            lanes([&](int k) { return x(k)[2]; })};
+template <class L = Lanes, class Get>
+[[gnu::always_inline]] inline Eigen::Matrix<L, 3, 1> lanes3(Get&& x) {
+    return {lanes<L>([&](int k) { return x(k)[0]; }), lanes<L>([&](int k) { return x(k)[1]; }),
+            lanes<L>([&](int k) { return x(k)[2]; })};
 }
-template <class Get>
-[[gnu::always_inline]] inline Eigen::Quaternion<Lanes> lanes_q(Get&& q) {
-    return {lanes([&](int k) { return q(k).w(); }), lanes([&](int k) { return q(k).x(); }),
-            lanes([&](int k) { return q(k).y(); }), lanes([&](int k) { return q(k).z(); })};
+template <class L = Lanes, class Get>
+[[gnu::always_inline]] inline Eigen::Quaternion<L> lanes_q(Get&& q) {
+    return {lanes<L>([&](int k) { return q(k).w(); }), lanes<L>([&](int k) { return q(k).x(); }),
+            lanes<L>([&](int k) { return q(k).y(); }), lanes<L>([&](int k) { return q(k).z(); })};
 }
 
-/// Lane k of a vector of Lanes.
-[[gnu::always_inline]] inline Eigen::Matrix<double, 3, 1> lane(const Eigen::Matrix<Lanes, 3, 1>& x,
+/// Lane k of a vector of lanes.
+template <class L>
+[[gnu::always_inline]] inline Eigen::Matrix<double, 3, 1> lane(const Eigen::Matrix<L, 3, 1>& x,
                                                                int k) {
     return {x[0][k], x[1][k], x[2][k]};
 }

@@ -1,15 +1,19 @@
-// The bond loop evaluates runs of four bonds in Lanes (lib/simd/lanes.hpp): each lane must give
-// its bond's scalar result to round-off, whatever the deformation and motion.
+// The bond loop evaluates runs of bonds in lanes (lib/simd/lanes.hpp; four, or eight on a CPU with
+// AVX-512): each lane must give its bond's scalar result to round-off, whatever the deformation
+// and motion.
 
 #include <catch2/catch.hpp>
+#include <type_traits>
 
 #include "lib/bond/bond_term.hpp"
+#include "lib/simd/lanes.hpp"
 #include "tests/lib/test_support.hpp"
 
 using namespace fiberdem;
 using namespace fiberdem::test;
 
-TEST_CASE("bond lanes: four bonds at once equal four scalar evaluations", "[bond][term][lanes]") {
+TEST_CASE("bond lanes: four (or eight) bonds at once equal as many scalar evaluations",
+          "[bond][term][lanes]") {
     Random rng(2026);
     const BondSphere a = solid_sphere(r_a, rho_a, material_a);
     const BondSphere b = solid_sphere(r_b, rho_b, material_b);
@@ -18,6 +22,7 @@ TEST_CASE("bond lanes: four bonds at once equal four scalar evaluations", "[bond
     Particles p;
     Bonds bonds;
     std::vector<BondResult> scalar;
+    std::vector<RandomBond> made;
     for (std::size_t k = 0; k < count; ++k) {
         const RandomBond rb = random_bond(rng, 0.05, 0.3, 0.1);
         const auto i = static_cast<std::int32_t>(p.add(rb.ends.x_i, r_a, rho_a, 0, 0));
@@ -30,8 +35,9 @@ TEST_CASE("bond lanes: four bonds at once equal four scalar evaluations", "[bond
         p.orientation[j] = rb.ends.q_j;
         bonds.add(i, j, rb.rest, BondCoefficients::from_materials(a, b, s_0_ab, s_max_ab));
         scalar.push_back(evaluate<true, true, false>(bonds.coeff(k), rb.rest, rb.ends));
+        made.push_back(rb);
     }
-    REQUIRE(bonds.kinds.size() == 1);  // one kind: every run of four goes through Lanes
+    REQUIRE(bonds.kinds.size() == 1);  // one kind: every run goes through the lanes
 
     ForceTorque ft;
     ft.reset(p.size());
@@ -51,4 +57,39 @@ TEST_CASE("bond lanes: four bonds at once equal four scalar evaluations", "[bond
     }
     CHECK(e.potential == Approx(energy).epsilon(1e-14));
     CHECK(e.dissipation == Approx(dissipation).epsilon(1e-14));
+
+    // The loop above takes the width this CPU runs fastest; the kernel in both widths here.
+    auto check_width = [&](auto width) {
+        using L = LanesOf<decltype(width)::value>;
+        for (std::size_t b = 0; b < count; b += L::width) {
+            auto at = [&](int k) -> const RandomBond& {
+                return made[b + static_cast<std::size_t>(k)];
+            };
+            const BondEndsOf<L> ends{lanes3<L>([&](int k) { return at(k).ends.x_i; }),
+                                     lanes3<L>([&](int k) { return at(k).ends.x_j; }),
+                                     lanes3<L>([&](int k) { return at(k).ends.v_i; }),
+                                     lanes3<L>([&](int k) { return at(k).ends.v_j; }),
+                                     lanes3<L>([&](int k) { return at(k).ends.omega_i; }),
+                                     lanes3<L>([&](int k) { return at(k).ends.omega_j; }),
+                                     lanes_q<L>([&](int k) { return at(k).ends.q_i; }),
+                                     lanes_q<L>([&](int k) { return at(k).ends.q_j; })};
+            const BondRestOf<L> rest{lanes3<L>([&](int k) { return at(k).rest.a_i; }),
+                                     lanes3<L>([&](int k) { return at(k).rest.a_j; }),
+                                     lanes_q<L>([&](int k) { return at(k).rest.q_rel0; }),
+                                     lanes<L>([&](int k) { return at(k).rest.l_i; }),
+                                     lanes<L>([&](int k) { return at(k).rest.l_j; }),
+                                     lanes<L>([&](int k) { return at(k).rest.s_0; }),
+                                     lanes<L>([&](int k) { return at(k).rest.f_i; })};
+            const BondResultOf<L> r = evaluate<true, true, false>(bonds.coeff(b), rest, ends);
+            for (int k = 0; k < L::width; ++k) {
+                const BondResult& want = scalar[b + static_cast<std::size_t>(k)];
+                CHECK((lane(r.force_on_j, k) - want.force_on_j).norm() <= 1e-14 * F);
+                CHECK((lane(r.torque_on_i, k) - want.torque_on_i).norm() <= 1e-14 * T);
+                CHECK((lane(r.torque_on_j, k) - want.torque_on_j).norm() <= 1e-14 * T);
+                CHECK(r.energy[k] == Approx(want.energy).epsilon(1e-14));
+            }
+        }
+    };
+    check_width(std::integral_constant<int, 4>{});
+    check_width(std::integral_constant<int, 8>{});
 }

@@ -273,9 +273,11 @@ TEST_CASE("bond term: threads change no bit, bonds across ranges and out of sphe
             const auto in = [&](std::int32_t x) {
                 return static_cast<std::size_t>(x) >= first && static_cast<std::size_t>(x) < last;
             };
-            std::vector<bool> want((start.bonds.size() + 3) / 4, false), got(want.size(), false);
+            constexpr std::size_t group = BondSchedule::group;
+            std::vector<bool> want((start.bonds.size() + group - 1) / group, false),
+                got(want.size(), false);
             for (std::size_t b = 0; b < start.bonds.size(); ++b)
-                if (in(start.bonds.i[b]) || in(start.bonds.j[b])) want[b / 4] = true;
+                if (in(start.bonds.i[b]) || in(start.bonds.j[b])) want[b / group] = true;
             std::uint32_t end = 0;
             for (const auto& [g0, g1] : s.runs[t]) {
                 CHECK(g0 >= end);  // ascending and disjoint
