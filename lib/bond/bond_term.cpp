@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <sstream>
 
+#include "lib/bond/bond_lanes.hpp"
 #include "lib/cpu_dispatch.hpp"
 #include "lib/parallel.hpp"
 #include "lib/simd/lanes.hpp"
@@ -106,25 +107,9 @@ template <bool Bending, bool Damping, class L>
             for (std::size_t k = b; k < std::min(n, b + W); ++k) one(k);
             continue;
         }
-        const std::int32_t* i = &bonds.i[b];
-        const std::int32_t* j = &bonds.j[b];
-        const BondEndsOf<L> e{lanes3<L>([&](int k) { return p.position[i[k]]; }),
-                              lanes3<L>([&](int k) { return p.position[j[k]]; }),
-                              lanes3<L>([&](int k) { return p.velocity[i[k]]; }),
-                              lanes3<L>([&](int k) { return p.velocity[j[k]]; }),
-                              lanes3<L>([&](int k) { return p.angular_velocity[i[k]]; }),
-                              lanes3<L>([&](int k) { return p.angular_velocity[j[k]]; }),
-                              lanes_q<L>([&](int k) { return p.orientation[i[k]]; }),
-                              lanes_q<L>([&](int k) { return p.orientation[j[k]]; })};
-        const BondRestOf<L> rest{lanes3<L>([&](int k) { return bonds.rest(b + k).a_i; }),
-                                 lanes3<L>([&](int k) { return bonds.rest(b + k).a_j; }),
-                                 lanes_q<L>([&](int k) { return bonds.rest(b + k).q_rel0; }),
-                                 lanes<L>([&](int k) { return bonds.rest(b + k).l_i; }),
-                                 lanes<L>([&](int k) { return bonds.rest(b + k).l_j; }),
-                                 lanes<L>([&](int k) { return bonds.rest(b + k).s_0; }),
-                                 lanes<L>([&](int k) { return bonds.rest(b + k).f_i; })};
         const BondCoefficients& c = bonds.coeff(b);
-        const BondResultOf<L> r = evaluate<Bending, Damping, false>(c, rest, e);
+        const BondResultOf<L> r = evaluate<Bending, Damping, false>(c, rest_in_lanes<L>(bonds, b),
+                                                                    ends_in_lanes<L>(p, bonds, b));
         for (std::size_t k = 0; k < W; ++k) {
             const int lane_k = static_cast<int>(k);
             if (r.length[lane_k] > c.s_max) {

@@ -2,11 +2,12 @@
 // AVX-512): each lane must give its bond's scalar result to round-off, whatever the deformation
 // and motion.
 
+#include "lib/bond/bond_lanes.hpp"
+
 #include <catch2/catch.hpp>
 #include <type_traits>
 
 #include "lib/bond/bond_term.hpp"
-#include "lib/simd/lanes.hpp"
 #include "tests/lib/test_support.hpp"
 
 using namespace fiberdem;
@@ -22,7 +23,6 @@ TEST_CASE("bond lanes: four (or eight) bonds at once equal as many scalar evalua
     Particles p;
     Bonds bonds;
     std::vector<BondResult> scalar;
-    std::vector<RandomBond> made;
     for (std::size_t k = 0; k < count; ++k) {
         const RandomBond rb = random_bond(rng, 0.05, 0.3, 0.1);
         const auto i = static_cast<std::int32_t>(p.add(rb.ends.x_i, r_a, rho_a, 0, 0));
@@ -35,7 +35,6 @@ TEST_CASE("bond lanes: four (or eight) bonds at once equal as many scalar evalua
         p.orientation[j] = rb.ends.q_j;
         bonds.add(i, j, rb.rest, BondCoefficients::from_materials(a, b, s_0_ab, s_max_ab));
         scalar.push_back(evaluate<true, true, false>(bonds.coeff(k), rb.rest, rb.ends));
-        made.push_back(rb);
     }
     REQUIRE(bonds.kinds.size() == 1);  // one kind: every run goes through the lanes
 
@@ -62,25 +61,8 @@ TEST_CASE("bond lanes: four (or eight) bonds at once equal as many scalar evalua
     auto check_width = [&](auto width) {
         using L = LanesOf<decltype(width)::value>;
         for (std::size_t b = 0; b < count; b += L::width) {
-            auto at = [&](int k) -> const RandomBond& {
-                return made[b + static_cast<std::size_t>(k)];
-            };
-            const BondEndsOf<L> ends{lanes3<L>([&](int k) { return at(k).ends.x_i; }),
-                                     lanes3<L>([&](int k) { return at(k).ends.x_j; }),
-                                     lanes3<L>([&](int k) { return at(k).ends.v_i; }),
-                                     lanes3<L>([&](int k) { return at(k).ends.v_j; }),
-                                     lanes3<L>([&](int k) { return at(k).ends.omega_i; }),
-                                     lanes3<L>([&](int k) { return at(k).ends.omega_j; }),
-                                     lanes_q<L>([&](int k) { return at(k).ends.q_i; }),
-                                     lanes_q<L>([&](int k) { return at(k).ends.q_j; })};
-            const BondRestOf<L> rest{lanes3<L>([&](int k) { return at(k).rest.a_i; }),
-                                     lanes3<L>([&](int k) { return at(k).rest.a_j; }),
-                                     lanes_q<L>([&](int k) { return at(k).rest.q_rel0; }),
-                                     lanes<L>([&](int k) { return at(k).rest.l_i; }),
-                                     lanes<L>([&](int k) { return at(k).rest.l_j; }),
-                                     lanes<L>([&](int k) { return at(k).rest.s_0; }),
-                                     lanes<L>([&](int k) { return at(k).rest.f_i; })};
-            const BondResultOf<L> r = evaluate<true, true, false>(bonds.coeff(b), rest, ends);
+            const BondResultOf<L> r = evaluate<true, true, false>(
+                bonds.coeff(b), rest_in_lanes<L>(bonds, b), ends_in_lanes<L>(p, bonds, b));
             for (int k = 0; k < L::width; ++k) {
                 const BondResult& want = scalar[b + static_cast<std::size_t>(k)];
                 CHECK((lane(r.force_on_j, k) - want.force_on_j).norm() <= 1e-14 * F);
