@@ -129,25 +129,13 @@ FIBERDEM_HOT_LOOP void bond_groups_4(const Particles& p, const Bonds& bonds, std
     bond_groups_of<Bending, Damping, LanesOf<4>>(p, bonds, g_begin, g_end, sink);
 }
 
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(FIBERDEM_NATIVE)
+#if FIBERDEM_DISPATCH
 /// Eight lanes, one AVX-512 instruction per operation, whose 32 registers hold them: 9 % faster
 /// than four lanes there, 8 % slower than four with AVX2 (docs/performance.md).
 template <bool Bending, bool Damping>
-__attribute__((target("arch=x86-64-v4"), flatten)) void bond_groups_8(const Particles& p,
-                                                                      const Bonds& bonds,
-                                                                      std::size_t g_begin,
-                                                                      std::size_t g_end,
-                                                                      BondSink& sink) {
+FIBERDEM_AVX512_LOOP void bond_groups_8(const Particles& p, const Bonds& bonds, std::size_t g_begin,
+                                        std::size_t g_end, BondSink& sink) {
     bond_groups_of<Bending, Damping, LanesOf<8>>(p, bonds, g_begin, g_end, sink);
-}
-
-/// Whether this CPU runs x86-64-v4 code (AVX-512 F, BW, CD, DQ, VL): asked once.
-bool eight_lanes() {
-    static const bool yes =
-        __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&
-        __builtin_cpu_supports("avx512cd") && __builtin_cpu_supports("avx512dq") &&
-        __builtin_cpu_supports("avx512vl");
-    return yes;
 }
 #endif
 
@@ -156,8 +144,8 @@ bool eight_lanes() {
 template <bool Bending, bool Damping>
 void bond_groups(const Particles& p, const Bonds& bonds, std::size_t g_begin, std::size_t g_end,
                  BondSink& sink) {
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(FIBERDEM_NATIVE)
-    if (eight_lanes()) return bond_groups_8<Bending, Damping>(p, bonds, g_begin, g_end, sink);
+#if FIBERDEM_DISPATCH
+    if (cpu_runs_avx512()) return bond_groups_8<Bending, Damping>(p, bonds, g_begin, g_end, sink);
 #elif defined(__AVX512F__) && defined(__AVX512VL__)
     return bond_groups_of<Bending, Damping, LanesOf<8>>(p, bonds, g_begin, g_end, sink);
 #endif
