@@ -17,6 +17,10 @@ constexpr double pi = 3.14159265358979323846;
 
 constexpr double sqr(double x) { return x * x; }
 
+/// a > b ? x : y. The contact kernel chooses this way, so that the same code runs on W contacts
+/// at once (LanesOf<W>, lib/simd/lanes.hpp, chooses lane by lane).
+constexpr double if_greater(double a, double b, double x, double y) { return a > b ? x : y; }
+
 /// sqrt that clamps round-off negatives to zero but asserts on a real negative argument.
 inline double safe_sqrt(double x) {
     assert(x > -1e-12);

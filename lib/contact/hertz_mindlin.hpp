@@ -60,97 +60,111 @@ class HertzMindlinPairTable {
 std::vector<HertzMindlinPair> wall_pairs(const ContactMaterial& wall,
                                          const std::vector<ContactMaterial>& sphere_materials);
 
-/// Geometry and kinematics of one contact, from body a's side: n points from b to a.
-struct ContactKinematics {
-    double delta;  ///< overlap [m], > 0 in contact
-    Vec3 n;        ///< unit normal, from b towards a
-    Vec3 v_rel;    ///< velocity of a's contact point relative to b's [m/s]
+/// Geometry and kinematics of one contact, from body a's side: n points from b to a. S is
+/// double, or LanesOf<W> (lib/simd/lanes.hpp) for W contacts at once.
+template <class S>
+struct ContactKinematicsOf {
+    using V = Eigen::Matrix<S, 3, 1>;
+    S delta;  ///< overlap [m], > 0 in contact
+    V n;      ///< unit normal, from b towards a
+    V v_rel;  ///< velocity of a's contact point relative to b's [m/s]
     /// n times any positive length l, and l^2: for two spheres the centre difference, from which
     /// n is made. The history's rotation uses it, so that it need not wait for n's square root
     /// and division (the longest chain of the contact).
-    Vec3 n_long = n;
-    double n_long2 = 1.0;
+    V n_long = n;
+    S n_long2 = 1.0;
 };
+using ContactKinematics = ContactKinematicsOf<double>;
 
-struct ContactResult {
-    Vec3 force_on_a = Vec3::Zero();  ///< [N], applied at the contact point
-    double energy = 0.0;             ///< Hertz elastic energy + tangential spring energy [J]
-    double dissipation = 0.0;  ///< power lost to damping and sliding [W]; the tangential part is
-                               ///< the balance of the incremental spring, briefly < 0 when its
-                               ///< stiffness grows with the overlap
+template <class S>
+struct ContactResultOf {
+    using V = Eigen::Matrix<S, 3, 1>;
+    V force_on_a = V::Zero();  ///< [N], applied at the contact point
+    S energy = 0.0;            ///< Hertz elastic energy + tangential spring energy [J]
+    S dissipation = 0.0;  ///< power lost to damping and sliding [W]; the tangential part is the
+                          ///< balance of the incremental spring, briefly < 0 when its stiffness
+                          ///< grows with the overlap
 };
+using ContactResult = ContactResultOf<double>;
 
 /// Evaluates the contact and advances the tangential history xi [m] by one step dt [s]:
 /// xi is rotated onto the current tangent plane, incremented by v_t dt, and rescaled when the
 /// Coulomb limit |F_t| <= mu F_n is reached. The normal force F_n >= 0 never attracts.
+/// C: HertzMindlinCoefficients, or the same members as S for W contacts. Without branches, so
+/// that W contacts take one path: every choice is an if_greater (a > b ? x : y, lane by lane).
 /// Inline: it runs inside the contact loops, compiled for the CPU (lib/cpu_dispatch.hpp).
-[[gnu::always_inline]] inline ContactResult hertz_mindlin(const HertzMindlinCoefficients& c,
-                                                          const ContactKinematics& k, Vec3& xi,
-                                                          double dt) {
-    ContactResult out;
-    const double sqrt_Rd = std::sqrt(c.R_star * k.delta);
-    const double S_n = 2.0 * c.Y_star * sqrt_Rd;
-    const double S_t = 8.0 * c.G_star * sqrt_Rd;
-    const double k_n = 4.0 / 3.0 * c.Y_star * sqrt_Rd;
-    const double k_t = S_t;
-    const double gamma_n = -2.0 * std::sqrt(5.0 / 6.0) * c.beta * std::sqrt(S_n * c.m_star);
-    const double gamma_t = -2.0 * std::sqrt(5.0 / 6.0) * c.beta * std::sqrt(S_t * c.m_star);
+template <class S = double, class C>
+[[gnu::always_inline]] inline ContactResultOf<S> hertz_mindlin(const C& c,
+                                                               const ContactKinematicsOf<S>& k,
+                                                               Eigen::Matrix<S, 3, 1>& xi,
+                                                               double dt) {
+    using V = Eigen::Matrix<S, 3, 1>;
+    using std::sqrt;
+    const S zero = 0.0, one = 1.0;
+    ContactResultOf<S> out;
+    const S sqrt_Rd = sqrt(c.R_star * k.delta);
+    const S S_n = 2.0 * c.Y_star * sqrt_Rd;
+    const S S_t = 8.0 * c.G_star * sqrt_Rd;
+    const S k_n = 4.0 / 3.0 * c.Y_star * sqrt_Rd;
+    const S k_t = S_t;
+    const S gamma_n = -2.0 * std::sqrt(5.0 / 6.0) * c.beta * sqrt(S_n * c.m_star);
+    const S gamma_t = -2.0 * std::sqrt(5.0 / 6.0) * c.beta * sqrt(S_t * c.m_star);
 
-    const double v_n = k.v_rel.dot(k.n);
-    const Vec3 v_t = k.v_rel - v_n * k.n;
+    const S v_n = k.v_rel.dot(k.n);
+    const V v_t = k.v_rel - v_n * k.n;
 
     // Normal: elastic + damping; no attraction (the damping is calibrated for this clamp, so
     // that a normal impact still rebounds with the requested restitution).
-    const double F_elastic = k_n * k.delta;
-    const double F_n = std::max(0.0, F_elastic - gamma_n * v_n);
+    const S F_elastic = k_n * k.delta;
+    const S F_pushing = F_elastic - gamma_n * v_n;
+    const S F_n = if_greater(F_pushing, zero, F_pushing, zero);
     // Power the normal force takes out of the relative motion beyond the elastic energy's rate:
     // gamma_n v_n^2, or F_elastic v_n while the clamp holds F_n at zero.
-    const double normal_dissipation = (F_elastic - F_n) * v_n;
+    const S normal_dissipation = (F_elastic - F_n) * v_n;
 
     // Tangential history: onto the current tangent plane (keeping its length), then advance.
     // The spring's energy at the previous step, with the stiffness at the previous overlap
     // delta + v_n dt, closes the energy balance below. Squared lengths throughout: the common
     // path (sticking) takes two square roots here, not four.
-    const double xi_len2 = xi.squaredNorm();
-    const double U_t_old = dt > 0.0 ? 0.5 * 8.0 * c.G_star *
-                                          std::sqrt(c.R_star * std::max(0.0, k.delta + v_n * dt)) *
-                                          xi_len2
-                                    : 0.0;
+    const S xi_len2 = xi.squaredNorm();
+    const S delta_old = k.delta + v_n * dt;
+    const S U_t_old =
+        dt > 0.0 ? S(0.5 * 8.0 * c.G_star *
+                     sqrt(c.R_star * if_greater(delta_old, zero, delta_old, zero)) * xi_len2)
+                 : zero;
     // Its part along the normal is (xi . n_long) / l^2 n_long; what remains has the squared
     // length proj2 / l^2. A history that turned by more than 89.9 degrees in one step keeps no
     // direction worth rescaling: it is dropped.
-    const double xi_l = xi.dot(k.n_long);
-    const double len2_l2 = xi_len2 * k.n_long2;
-    const double proj2 = len2_l2 - xi_l * xi_l;
-    const double keep = proj2 > 1e-6 * len2_l2 ? std::sqrt(len2_l2 / proj2) : 0.0;
-    xi = keep * (xi - (xi_l / k.n_long2) * k.n_long) + v_t * dt;
+    const S xi_l = xi.dot(k.n_long);
+    const S len2_l2 = xi_len2 * k.n_long2;
+    const S proj2 = len2_l2 - xi_l * xi_l;
+    const S keep = if_greater(proj2, 1e-6 * len2_l2, sqrt(len2_l2 / proj2), zero);
+    xi = keep * (xi - (xi_l / k.n_long2) * k.n_long) + v_t * S(dt);
 
-    Vec3 F_t = -k_t * xi - gamma_t * v_t;
-    const double F_t_max = c.mu * F_n;
-    const double F_t_len2 = F_t.squaredNorm();
-    const bool sliding = F_t_len2 > F_t_max * F_t_max;
-    if (sliding) {
-        // Sliding: the force is capped at Coulomb (dashpot included), and the spring saturates:
-        // it keeps its direction and holds at most the capped force. (LIGGGHTS caps only the
-        // spring and lets the dashpot exceed mu F_n; resetting the spring to the whole capped
-        // force instead would, at a small overlap where the dashpot dominates, stretch it to
-        // mu F_n / k_t ~ delta^(-1/4).)
-        F_t *= F_t_max / std::sqrt(F_t_len2);
-        const double xi_len_now = xi.norm();
-        if (k_t * xi_len_now > F_t_max) xi *= F_t_max / (k_t * xi_len_now);
-    }
-    const double U_t = 0.5 * k_t * xi.squaredNorm();
+    V F_t = -k_t * xi - gamma_t * v_t;
+    const S F_t_max = c.mu * F_n;
+    const S F_t_len2 = F_t.squaredNorm();
+    const S F_t_max2 = F_t_max * F_t_max;
+    // Sliding (F_t_len2 > F_t_max2): the force is capped at Coulomb (dashpot included), and the
+    // spring saturates: it keeps its direction and holds at most the capped force. (LIGGGHTS
+    // caps only the spring and lets the dashpot exceed mu F_n; resetting the spring to the whole
+    // capped force instead would, at a small overlap where the dashpot dominates, stretch it to
+    // mu F_n / k_t ~ delta^(-1/4).) Sticking multiplies both by one, which changes no bit.
+    F_t *= if_greater(F_t_len2, F_t_max2, F_t_max / sqrt(F_t_len2), one);
+    const S spring = k_t * sqrt(xi.squaredNorm());
+    xi *= if_greater(F_t_len2, F_t_max2, if_greater(spring, F_t_max, F_t_max / spring, one), one);
+    const S U_t = 0.5 * k_t * xi.squaredNorm();
     // Tangential dissipation: the power the tangential force takes out of the relative motion,
     // less the rate of the spring's energy. The incremental Mindlin spring is not conservative
     // (its stiffness follows the overlap, and sliding resets it), so this balance, not the
     // dashpot and friction alone, is what keeps kinetic + elastic + dissipated constant.
     // Without a step (dt = 0): the instantaneous dashpot or friction power.
-    const double tangential_dissipation =
-        dt > 0.0 ? -F_t.dot(v_t) - (U_t - U_t_old) / dt
-                 : (sliding ? -F_t.dot(v_t) : gamma_t * v_t.squaredNorm());
+    const S tangential_dissipation =
+        dt > 0.0 ? S(-F_t.dot(v_t) - (U_t - U_t_old) / dt)
+                 : if_greater(F_t_len2, F_t_max2, S(-F_t.dot(v_t)), S(gamma_t * v_t.squaredNorm()));
     out.dissipation = normal_dissipation + tangential_dissipation;
     out.force_on_a = F_n * k.n + F_t;
-    out.energy = 0.4 * k_n * sqr(k.delta) + U_t;
+    out.energy = 0.4 * k_n * (k.delta * k.delta) + U_t;
     return out;
 }
 

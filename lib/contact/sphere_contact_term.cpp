@@ -10,6 +10,7 @@
 #include "lib/contact/hertz_time_step.hpp"
 #include "lib/cpu_dispatch.hpp"
 #include "lib/parallel.hpp"
+#include "lib/simd/lanes.hpp"
 
 namespace fiberdem {
 
@@ -58,23 +59,135 @@ struct ContactRows {
     Vec3* history;
 };
 
-/// Rows [begin, end), last row first: every listed pair (i, j > i) of these rows. i's force and
-/// torque go into ft once its row is done; j's go straight into ft when j < own_end (j belongs
-/// to this thread), else onto `deferred` (in the order made: descending i).
+/// A listed pair found touching: list index k, spheres i < j, and the centre difference d =
+/// x_i - x_j with its square, as the scan computed them (the kernel must see the same overlap).
+struct Touching {
+    std::int32_t k, i, j;
+    Vec3 d;
+    double dist2;
+};
+
+/// What a touching pair gives its two spheres, and its energy bookkeeping.
+struct PairOutcome {
+    Vec3 force_on_i, torque_on_i, torque_on_j;
+    double energy, dissipation, delta;
+};
+
+/// The pairs t[0 .. count) (count <= L::width) in the lanes of L: lane l is pair t[l]; lanes
+/// past count repeat pair 0 and are dropped. Advances the pairs' histories in c.history.
+template <class L>
+[[gnu::always_inline]] inline void touching_in_lanes(const Particles& p, const ContactRows& c,
+                                                     double dt, const Touching* t, int count,
+                                                     PairOutcome* out) {
+    using V = Eigen::Matrix<L, 3, 1>;
+    auto pair = [&](int l) -> const Touching& { return t[l < count ? l : 0]; };
+    auto coeff = [&](int l) -> const HertzMindlinPair& {
+        return (*c.pairs)(p.material[pair(l).i], p.material[pair(l).j]);
+    };
+    const V d = lanes3<L>([&](int l) { return pair(l).d; });
+    const L dist2 = lanes<L>([&](int l) { return pair(l).dist2; });
+    const L r_i = lanes<L>([&](int l) { return p.radius[pair(l).i]; });
+    const L r_j = lanes<L>([&](int l) { return p.radius[pair(l).j]; });
+    const L r_sum = r_i + r_j;
+    const L dist = sqrt(dist2);
+    const L delta = r_sum - dist;
+    const V n_ji = (L(1.0) / dist) * d;  // one division, not three
+    // Both contact points at the middle of the overlap: arm_i = -(r_i - delta/2) n,
+    // arm_j = +(r_j - delta/2) n, the same point seen from both centres, so that the torques
+    // conserve angular momentum exactly.
+    const V arm_i = -(r_i - 0.5 * delta) * n_ji;
+    const V arm_j = (r_j - 0.5 * delta) * n_ji;
+    const V v_rel = lanes3<L>([&](int l) { return p.velocity[pair(l).i]; }) +
+                    lanes3<L>([&](int l) { return p.angular_velocity[pair(l).i]; }).cross(arm_i) -
+                    lanes3<L>([&](int l) { return p.velocity[pair(l).j]; }) -
+                    lanes3<L>([&](int l) { return p.angular_velocity[pair(l).j]; }).cross(arm_j);
+    // R* = r_i r_j / (r_i + r_j) and m* = m_i m_j / (m_i + m_j) from one division; a fixed
+    // sphere counts as infinitely heavy (two fixed spheres are never listed).
+    const L m_i = lanes<L>([&](int l) { return p.mass[pair(l).i]; });
+    const L m_j = lanes<L>([&](int l) { return p.mass[pair(l).j]; });
+    const L m_sum = m_i + m_j;
+    const L q = L(1.0) / (r_sum * m_sum);
+    const L fixed_i = lanes<L>([&](int l) { return p.fixed[pair(l).i] ? 1.0 : 0.0; });
+    const L fixed_j = lanes<L>([&](int l) { return p.fixed[pair(l).j] ? 1.0 : 0.0; });
+    const L m_star =
+        if_greater(fixed_i, 0.5, m_j, if_greater(fixed_j, 0.5, m_i, L(m_i * m_j * r_sum * q)));
+    const struct {
+        L Y_star, G_star, R_star, m_star, beta, mu;
+    } coefficients{lanes<L>([&](int l) { return coeff(l).Y_star; }),
+                   lanes<L>([&](int l) { return coeff(l).G_star; }),
+                   r_i * r_j * m_sum * q,
+                   m_star,
+                   lanes<L>([&](int l) { return coeff(l).beta; }),
+                   lanes<L>([&](int l) { return coeff(l).mu; })};
+    V xi = lanes3<L>([&](int l) { return c.history[pair(l).k]; });
+    const ContactResultOf<L> r = hertz_mindlin<L>(
+        coefficients, ContactKinematicsOf<L>{delta, n_ji, v_rel, d, dist2}, xi, dt);
+    const V torque_i = arm_i.cross(r.force_on_a);
+    const V torque_j = r.force_on_a.cross(arm_j);
+    for (int l = 0; l < count; ++l) {
+        c.history[t[l].k] = lane(xi, l);
+        out[l] = {lane(r.force_on_a, l), lane(torque_i, l), lane(torque_j, l),
+                  r.energy[l],           r.dissipation[l],  delta[l]};
+    }
+}
+
+/// Rows [begin, end), last row first: every listed pair (i, j > i) of these rows. The pairs
+/// found touching are evaluated L::width at a time (touching_in_lanes), then added in the order
+/// of the rows: i's force and torque go into ft once its row is done; j's go straight into ft
+/// when j < own_end (j belongs to this thread), else onto `deferred` (in the order made:
+/// descending i).
 ///
 /// Sphere j thus receives, after the bonds and gravity: its own row's sum, then one term per
 /// pair (i < j, j) in descending i, whatever the split into threads (compute() adds the
 /// deferred terms after the direct ones, in descending i too): the same additions in the same
-/// order, so that every thread count gives the same bits. The energy is summed in row order.
-FIBERDEM_HOT_LOOP SphereContactTerm::Partial contact_rows(
+/// order, so that every thread count gives the same bits. Every pair takes the same lanes'
+/// arithmetic, whichever lane it falls in. The energy is summed in row order.
+template <class L>
+[[gnu::always_inline]] inline SphereContactTerm::Partial contact_rows_of(
     const Particles& p, ForceTorque& ft, const ContactRows& c, double dt, std::size_t begin,
     std::size_t end, std::size_t own_end, std::vector<SphereContactTerm::Deferred>& deferred) {
+    constexpr int W = L::width;
     SphereContactTerm::Partial part;
+    Touching found[W];
+    int count = 0;
+    // The row whose sum is being formed; it goes into ft when the next row's first pair comes.
+    std::size_t row = end;
+    Vec3 force_row = Vec3::Zero(), torque_row = Vec3::Zero();
+    auto end_row = [&]() {
+        if (row == end) return;
+        ft.force[row] += force_row;
+        ft.torque[row] += torque_row;
+    };
+    auto add_found = [&]() {
+        PairOutcome out[W];
+        touching_in_lanes<L>(p, c, dt, found, count, out);
+        for (int l = 0; l < count; ++l) {
+            const auto i = static_cast<std::size_t>(found[l].i);
+            if (i != row) {
+                end_row();
+                row = i;
+                force_row = torque_row = Vec3::Zero();
+            }
+            const PairOutcome& o = out[l];
+            force_row += o.force_on_i;
+            torque_row += o.torque_on_i;
+            const auto j = static_cast<std::size_t>(found[l].j);
+            if (j < own_end) [[likely]] {
+                ft.force[j] -= o.force_on_i;
+                ft.torque[j] += o.torque_on_j;
+            } else {
+                deferred.push_back({found[l].j, -o.force_on_i, o.torque_on_j});
+            }
+            part.energy.potential += o.energy;
+            part.energy.dissipation += o.dissipation;
+            ++part.contacts;
+            part.max_overlap = std::max(part.max_overlap, o.delta);
+        }
+        count = 0;
+    };
     for (std::size_t i = end; i-- > begin;) {
         const Vec3 x_i = p.position[i];
         const double r_i = p.radius[i];
-        Vec3 force_i = Vec3::Zero();
-        Vec3 torque_i = Vec3::Zero();
         for (std::int32_t k = c.row_start[i]; k < c.row_start[i + 1]; ++k) {
             const std::int32_t j = c.partner[k];
             const Vec3 d = x_i - p.position[j];  // from j to i
@@ -87,49 +200,43 @@ FIBERDEM_HOT_LOOP SphereContactTerm::Partial contact_rows(
                 if (xi.x() != 0.0 || xi.y() != 0.0 || xi.z() != 0.0) xi.setZero();
                 continue;
             }
-            const double dist = std::sqrt(dist2);
-            const double delta = r_sum - dist;
-            const Vec3 n_ji = (1.0 / dist) * d;  // one division, not three
-            // Both contact points at the middle of the overlap: arm_i = -(r_i - delta/2) n,
-            // arm_j = +(r_j - delta/2) n, the same point seen from both centres, so that the
-            // torques conserve angular momentum exactly.
-            const Vec3 arm_i = -(r_i - 0.5 * delta) * n_ji;
-            const Vec3 arm_j = (p.radius[j] - 0.5 * delta) * n_ji;
-            const Vec3 v_rel = p.velocity[i] + p.angular_velocity[i].cross(arm_i) - p.velocity[j] -
-                               p.angular_velocity[j].cross(arm_j);
-            const HertzMindlinPair& pair = (*c.pairs)(p.material[i], p.material[j]);
-            // R* = r_i r_j / (r_i + r_j) and m* = m_i m_j / (m_i + m_j) from one division; a
-            // fixed sphere counts as infinitely heavy (two fixed spheres are never listed).
-            const double m_i = p.mass[i], m_j = p.mass[j];
-            const double m_sum = m_i + m_j;
-            const double q = 1.0 / (r_sum * m_sum);
-            double m_star = m_i * m_j * r_sum * q;
-            if (p.fixed[i] | p.fixed[j]) [[unlikely]]
-                m_star = p.fixed[i] ? m_j : m_i;
-            const HertzMindlinCoefficients coeff{
-                pair.Y_star, pair.G_star, r_i * p.radius[j] * m_sum * q,
-                m_star,      pair.beta,   pair.mu};
-            const ContactResult r = hertz_mindlin(
-                coeff, ContactKinematics{delta, n_ji, v_rel, d, dist2}, c.history[k], dt);
-            force_i += r.force_on_a;
-            torque_i += arm_i.cross(r.force_on_a);
-            const Vec3 torque_j = r.force_on_a.cross(arm_j);
-            const auto jj = static_cast<std::size_t>(j);
-            if (jj < own_end) [[likely]] {
-                ft.force[jj] -= r.force_on_a;
-                ft.torque[jj] += torque_j;
-            } else {
-                deferred.push_back({j, -r.force_on_a, torque_j});
-            }
-            part.energy.potential += r.energy;
-            part.energy.dissipation += r.dissipation;
-            ++part.contacts;
-            part.max_overlap = std::max(part.max_overlap, delta);
+            found[count++] = {k, static_cast<std::int32_t>(i), j, d, dist2};
+            if (count == W) add_found();
         }
-        ft.force[i] += force_i;
-        ft.torque[i] += torque_i;
     }
+    if (count > 0) add_found();
+    end_row();
     return part;
+}
+
+/// Four lanes, for any x86-64 (and for AVX2 and AVX-512 in the clones, lib/cpu_dispatch.hpp).
+FIBERDEM_HOT_LOOP SphereContactTerm::Partial contact_rows_4(
+    const Particles& p, ForceTorque& ft, const ContactRows& c, double dt, std::size_t begin,
+    std::size_t end, std::size_t own_end, std::vector<SphereContactTerm::Deferred>& deferred) {
+    return contact_rows_of<LanesOf<4>>(p, ft, c, dt, begin, end, own_end, deferred);
+}
+
+#if FIBERDEM_DISPATCH
+/// Eight lanes, one AVX-512 instruction per operation.
+FIBERDEM_AVX512_LOOP SphereContactTerm::Partial contact_rows_8(
+    const Particles& p, ForceTorque& ft, const ContactRows& c, double dt, std::size_t begin,
+    std::size_t end, std::size_t own_end, std::vector<SphereContactTerm::Deferred>& deferred) {
+    return contact_rows_of<LanesOf<8>>(p, ft, c, dt, begin, end, own_end, deferred);
+}
+#endif
+
+/// The rows in the lanes this CPU runs fastest. A machine always takes the same width, so every
+/// thread gets the same bits.
+SphereContactTerm::Partial contact_rows(const Particles& p, ForceTorque& ft, const ContactRows& c,
+                                        double dt, std::size_t begin, std::size_t end,
+                                        std::size_t own_end,
+                                        std::vector<SphereContactTerm::Deferred>& deferred) {
+#if FIBERDEM_DISPATCH
+    if (cpu_runs_avx512()) return contact_rows_8(p, ft, c, dt, begin, end, own_end, deferred);
+#elif defined(__AVX512F__) && defined(__AVX512VL__)
+    return contact_rows_of<LanesOf<8>>(p, ft, c, dt, begin, end, own_end, deferred);
+#endif
+    return contact_rows_4(p, ft, c, dt, begin, end, own_end, deferred);
 }
 
 }  // namespace

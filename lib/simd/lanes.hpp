@@ -1,9 +1,9 @@
 #pragma once
 // W doubles that act as one number: the bond loop runs its kernel (cohesion_fiber_bond.hpp) on
-// W bonds at once with LanesOf<W> as the scalar of Eigen's vectors and quaternions. Every
-// operation is a loop over the lanes, which the compiler turns into one vector instruction for
-// four lanes with AVX (two with SSE2) and for eight with AVX-512; lane k is exactly bond k's
-// arithmetic.
+// W bonds at once, and the contact loop its kernel (hertz_mindlin.hpp) on W contacts, with
+// LanesOf<W> as the scalar of Eigen's vectors and quaternions. Every operation is a loop over the
+// lanes, which the compiler turns into one vector instruction for four lanes with AVX (two with
+// SSE2) and for eight with AVX-512; lane k is exactly item k's arithmetic.
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -60,6 +60,11 @@ struct LanesOf {
     friend LanesOf operator*(const LanesOf& a, const LanesOf& b) { return LanesOf(a.v * b.v); }
     friend LanesOf operator/(const LanesOf& a, const LanesOf& b) { return LanesOf(a.v / b.v); }
     friend LanesOf operator-(const LanesOf& a) { return LanesOf(-a.v); }
+    /// a > b ? x : y, lane by lane.
+    friend LanesOf if_greater(const LanesOf& a, const LanesOf& b, const LanesOf& x,
+                              const LanesOf& y) {
+        return LanesOf(a.v > b.v ? x.v : y.v);
+    }
     friend LanesOf sqrt(const LanesOf& a) {
         return sqrt_of(a, std::make_integer_sequence<int, W>{});
     }
