@@ -41,6 +41,12 @@ struct HertzMindlinCoefficients {
                                          double r_a, double r_b, double m_a, double m_b);
 };
 
+/// The members of HertzMindlinCoefficients for W contacts at once (S = LanesOf<W>).
+template <class S>
+struct HertzMindlinCoefficientsOf {
+    S Y_star, G_star, R_star, m_star, beta, mu;
+};
+
 /// Pair coefficients for every pair of n materials (symmetric), built once at assembly.
 class HertzMindlinPairTable {
   public:

@@ -28,50 +28,62 @@ template <int W>
 struct LanesOf {
     static constexpr int width = W;
     // A GCC vector: every operator is one vector instruction (or a few on narrower hardware),
-    // never a loop the optimiser might keep scalar.
+    // never a loop the optimiser might keep scalar. Every member is always inlined: the loops
+    // that use LanesOf are compiled for several CPUs (lib/cpu_dispatch.hpp), and a call to a
+    // shared out-of-line copy passes its vectors by another convention than the one the copy
+    // was compiled for (a crash, seen with the plane walls' loop).
     using Vector = typename VectorOf<W>::type;
     Vector v;
 
     LanesOf() = default;
     // NOLINTNEXTLINE: implicit, so that literals and coefficients mix
-    LanesOf(double x) : v(Vector{} + x) {}
-    explicit LanesOf(Vector x) : v(x) {}
-    double operator[](int k) const { return v[k]; }
-    void set(int k, double x) { v[k] = x; }
+    [[gnu::always_inline]] LanesOf(double x) : v(Vector{} + x) {}
+    [[gnu::always_inline]] explicit LanesOf(Vector x) : v(x) {}
+    [[gnu::always_inline]] double operator[](int k) const { return v[k]; }
+    [[gnu::always_inline]] void set(int k, double x) { v[k] = x; }
 
-    LanesOf& operator+=(const LanesOf& o) {
+    [[gnu::always_inline]] LanesOf& operator+=(const LanesOf& o) {
         v += o.v;
         return *this;
     }
-    LanesOf& operator-=(const LanesOf& o) {
+    [[gnu::always_inline]] LanesOf& operator-=(const LanesOf& o) {
         v -= o.v;
         return *this;
     }
-    LanesOf& operator*=(const LanesOf& o) {
+    [[gnu::always_inline]] LanesOf& operator*=(const LanesOf& o) {
         v *= o.v;
         return *this;
     }
-    LanesOf& operator/=(const LanesOf& o) {
+    [[gnu::always_inline]] LanesOf& operator/=(const LanesOf& o) {
         v /= o.v;
         return *this;
     }
-    friend LanesOf operator+(const LanesOf& a, const LanesOf& b) { return LanesOf(a.v + b.v); }
-    friend LanesOf operator-(const LanesOf& a, const LanesOf& b) { return LanesOf(a.v - b.v); }
-    friend LanesOf operator*(const LanesOf& a, const LanesOf& b) { return LanesOf(a.v * b.v); }
-    friend LanesOf operator/(const LanesOf& a, const LanesOf& b) { return LanesOf(a.v / b.v); }
-    friend LanesOf operator-(const LanesOf& a) { return LanesOf(-a.v); }
+    [[gnu::always_inline]] friend LanesOf operator+(const LanesOf& a, const LanesOf& b) {
+        return LanesOf(a.v + b.v);
+    }
+    [[gnu::always_inline]] friend LanesOf operator-(const LanesOf& a, const LanesOf& b) {
+        return LanesOf(a.v - b.v);
+    }
+    [[gnu::always_inline]] friend LanesOf operator*(const LanesOf& a, const LanesOf& b) {
+        return LanesOf(a.v * b.v);
+    }
+    [[gnu::always_inline]] friend LanesOf operator/(const LanesOf& a, const LanesOf& b) {
+        return LanesOf(a.v / b.v);
+    }
+    [[gnu::always_inline]] friend LanesOf operator-(const LanesOf& a) { return LanesOf(-a.v); }
     /// a > b ? x : y, lane by lane.
-    friend LanesOf if_greater(const LanesOf& a, const LanesOf& b, const LanesOf& x,
-                              const LanesOf& y) {
+    [[gnu::always_inline]] friend LanesOf if_greater(const LanesOf& a, const LanesOf& b,
+                                                     const LanesOf& x, const LanesOf& y) {
         return LanesOf(a.v > b.v ? x.v : y.v);
     }
-    friend LanesOf sqrt(const LanesOf& a) {
+    [[gnu::always_inline]] friend LanesOf sqrt(const LanesOf& a) {
         return sqrt_of(a, std::make_integer_sequence<int, W>{});
     }
 
   private:
     template <int... K>
-    static LanesOf sqrt_of(const LanesOf& a, std::integer_sequence<int, K...>) {
+    [[gnu::always_inline]] static LanesOf sqrt_of(const LanesOf& a,
+                                                  std::integer_sequence<int, K...>) {
         return LanesOf(Vector{std::sqrt(a.v[K])...});
     }
 };

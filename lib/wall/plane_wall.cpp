@@ -9,6 +9,7 @@
 #include "lib/contact/hertz_time_step.hpp"
 #include "lib/cpu_dispatch.hpp"
 #include "lib/parallel.hpp"
+#include "lib/simd/lanes.hpp"
 #include "lib/wall/wall_contact.hpp"
 
 namespace fiberdem {
@@ -57,68 +58,176 @@ namespace {
 using PlanePartial = PlaneWallTerm::Partial;
 using PlaneNow = PlaneWallTerm::Now;
 
+/// A sphere found touching the wall, with what the scan learnt of the contact.
+struct WallTouch {
+    std::int32_t sphere;
+    double delta;
+    Vec3 n, v_wall, history;
+};
+
+/// The contacts t[0 .. count) (count <= L::width) in the lanes of L: lane l is contact t[l];
+/// lanes past count repeat contact 0 and are dropped. Adds each sphere's force and torque into
+/// ft, its advanced history to `found` and its bookkeeping to `part`, in the order of t.
+template <class L>
+[[gnu::always_inline]] inline void touching_in_lanes(const std::vector<HertzMindlinPair>& pairs,
+                                                     const Particles& p, double dt,
+                                                     const WallTouch* t, int count, ForceTorque& ft,
+                                                     PlaneWallTerm::Touching& found,
+                                                     PlanePartial& part) {
+    using V = Eigen::Matrix<L, 3, 1>;
+    auto at = [&](int l) -> const WallTouch& { return t[l < count ? l : 0]; };
+    auto sphere = [&](int l) { return static_cast<std::size_t>(at(l).sphere); };
+    auto pair = [&](int l) -> const HertzMindlinPair& { return pairs[p.material[sphere(l)]]; };
+    const L r = lanes<L>([&](int l) { return p.radius[sphere(l)]; });
+    const HertzMindlinCoefficientsOf<L> c{lanes<L>([&](int l) { return pair(l).Y_star; }),
+                                          lanes<L>([&](int l) { return pair(l).G_star; }),
+                                          r,
+                                          lanes<L>([&](int l) { return p.mass[sphere(l)]; }),
+                                          lanes<L>([&](int l) { return pair(l).beta; }),
+                                          lanes<L>([&](int l) { return pair(l).mu; })};
+    V xi = lanes3<L>([&](int l) { return at(l).history; });
+    const WallContactOf<L> o = wall_contact_of<L>(
+        c, lanes<L>([&](int l) { return at(l).delta; }), lanes3<L>([&](int l) { return at(l).n; }),
+        r, lanes3<L>([&](int l) { return p.velocity[sphere(l)]; }),
+        lanes3<L>([&](int l) { return p.angular_velocity[sphere(l)]; }),
+        lanes3<L>([&](int l) { return at(l).v_wall; }), xi, dt);
+    for (int l = 0; l < count; ++l) {
+        const auto i = static_cast<std::size_t>(t[l].sphere);
+        const Vec3 force = lane(o.force, l);
+        ft.force[i] += force;
+        ft.torque[i] += lane(o.torque, l);
+        found.sphere.push_back(t[l].sphere);
+        found.history.push_back(lane(xi, l));
+        part.force_on_wall -= force;
+        part.energy.potential += o.energy[l];
+        part.energy.dissipation += o.dissipation[l];
+        part.energy.work += o.work_power[l];
+        ++part.contacts;
+    }
+}
+
 /// Spheres [begin, end) against one wall; each sphere writes only its own force. The spheres in
 /// contact take their history from `last` (the previous step's contacts, ascending) and leave
-/// it, advanced, in `found`.
-template <bool Bounded>
-FIBERDEM_HOT_LOOP PlanePartial plane_block(const PlaneWall& wall, const PlaneNow& at,
-                                           const std::vector<HertzMindlinPair>& pairs,
-                                           const Particles& p, ForceTorque& ft,
-                                           const StepContext& ctx,
-                                           const PlaneWallTerm::Touching& last,
-                                           PlaneWallTerm::Touching& found, std::size_t begin,
-                                           std::size_t end) {
+/// it, advanced, in `found`. The contacts are evaluated L::width at a time.
+template <bool Bounded, class L>
+[[gnu::always_inline]] inline PlanePartial plane_block_of(
+    const PlaneWall& wall, const PlaneNow& at, const std::vector<HertzMindlinPair>& pairs,
+    const Particles& p, ForceTorque& ft, const StepContext& ctx,
+    const PlaneWallTerm::Touching& last, PlaneWallTerm::Touching& found, std::size_t begin,
+    std::size_t end) {
+    constexpr int W = L::width;
     PlanePartial part;
     found.clear();
+    WallTouch touch[W];
+    int count = 0;
     auto a = static_cast<std::size_t>(
         std::lower_bound(last.sphere.begin(), last.sphere.end(), static_cast<std::int32_t>(begin)) -
         last.sphere.begin());
-    for (std::size_t i = begin; i < end; ++i) {
-        if (p.fixed[i]) continue;
-        const Vec3 d = p.position[i] - at.point;
-        const double h = d.dot(at.normal);  // signed distance from the plane
-        const double r = p.radius[i];
-        double delta = 0.0;
-        Vec3 n = at.normal;
-        if constexpr (!Bounded) {
-            delta = r - h;
-        } else {
-            if (std::abs(h) >= r) {
-                delta = 0.0;
+    // Spheres eight at a time: first whether any of them can touch (|h| < r for a plate, h < r
+    // for a plane), without a branch per sphere; most spheres of a pile are far from its walls.
+    constexpr std::size_t chunk = 8;
+    for (std::size_t c0 = begin; c0 < end; c0 += chunk) {
+        const std::size_t c1 = std::min(end, c0 + chunk);
+        bool near = false;
+        for (std::size_t i = c0; i < c1; ++i) {
+            const double h = (p.position[i] - at.point).dot(at.normal);
+            near |= Bounded ? std::abs(h) < p.radius[i] : h < p.radius[i];
+        }
+        if (!near) continue;
+        for (std::size_t i = c0; i < c1; ++i) {
+            if (p.fixed[i]) continue;
+            const Vec3 d = p.position[i] - at.point;
+            const double h = d.dot(at.normal);  // signed distance from the plane
+            const double r = p.radius[i];
+            double delta = 0.0;
+            Vec3 n = at.normal;
+            if constexpr (!Bounded) {
+                delta = r - h;
             } else {
-                // Closest point of the plate: clamp the in-plane coordinates.
-                const double a = d.dot(at.axis_u), b = d.dot(at.axis_v);
-                const double a_c = std::clamp(a, -wall.half_u, wall.half_u);
-                const double b_c = std::clamp(b, -wall.half_v, wall.half_v);
-                if (a_c == a && b_c == b) {
-                    // Face: the side the centre is on.
-                    delta = r - std::abs(h);
-                    if (h < 0.0) n = -at.normal;
+                if (std::abs(h) >= r) {
+                    delta = 0.0;
                 } else {
-                    // Edge or corner.
-                    const Vec3 gap = d - a_c * at.axis_u - b_c * at.axis_v;
-                    const double dist = gap.norm();
-                    delta = r - dist;
-                    if (delta > 0.0) n = gap / dist;
+                    // Closest point of the plate: clamp the in-plane coordinates.
+                    const double a = d.dot(at.axis_u), b = d.dot(at.axis_v);
+                    const double a_c = std::clamp(a, -wall.half_u, wall.half_u);
+                    const double b_c = std::clamp(b, -wall.half_v, wall.half_v);
+                    if (a_c == a && b_c == b) {
+                        // Face: the side the centre is on.
+                        delta = r - std::abs(h);
+                        if (h < 0.0) n = -at.normal;
+                    } else {
+                        // Edge or corner.
+                        const Vec3 gap = d - a_c * at.axis_u - b_c * at.axis_v;
+                        const double dist = gap.norm();
+                        delta = r - dist;
+                        if (delta > 0.0) n = gap / dist;
+                    }
                 }
             }
+            if (delta <= 0.0) continue;  // no contact, or it opened: no history
+            const auto sphere = static_cast<std::int32_t>(i);
+            while (a < last.sphere.size() && last.sphere[a] < sphere) ++a;
+            const Vec3 history = a < last.sphere.size() && last.sphere[a] == sphere
+                                     ? last.history[a]
+                                     : Vec3(Vec3::Zero());
+            const Vec3 v_wall =
+                wall.motion.moving()
+                    ? wall.motion.point_velocity(p.position[i] - (r - 0.5 * delta) * n, ctx.time)
+                    : Vec3(Vec3::Zero());
+            touch[count++] = {sphere, delta, n, v_wall, history};
+            if (count == W) {
+                touching_in_lanes<L>(pairs, p, ctx.dt, touch, count, ft, found, part);
+                count = 0;
+            }
         }
-        if (delta <= 0.0) continue;  // no contact, or it opened: no history
-        const auto sphere = static_cast<std::int32_t>(i);
-        while (a < last.sphere.size() && last.sphere[a] < sphere) ++a;
-        Vec3 history = a < last.sphere.size() && last.sphere[a] == sphere ? last.history[a]
-                                                                          : Vec3(Vec3::Zero());
-        const WallContactOutcome o = wall_contact(pairs[p.material[i]], p, i, delta, n, wall.motion,
-                                                  ctx.time, history, ctx.dt, ft);
-        found.sphere.push_back(sphere);
-        found.history.push_back(history);
-        part.force_on_wall -= o.force_on_sphere;
-        part.energy.potential += o.energy;
-        part.energy.dissipation += o.dissipation;
-        part.energy.work += o.work_power;
-        ++part.contacts;
     }
+    if (count > 0) touching_in_lanes<L>(pairs, p, ctx.dt, touch, count, ft, found, part);
     return part;
+}
+
+/// Four lanes, for any x86-64 (and for AVX2 and AVX-512 in the clones, lib/cpu_dispatch.hpp).
+template <bool Bounded>
+FIBERDEM_HOT_LOOP PlanePartial plane_block_4(const PlaneWall& wall, const PlaneNow& at,
+                                             const std::vector<HertzMindlinPair>& pairs,
+                                             const Particles& p, ForceTorque& ft,
+                                             const StepContext& ctx,
+                                             const PlaneWallTerm::Touching& last,
+                                             PlaneWallTerm::Touching& found, std::size_t begin,
+                                             std::size_t end) {
+    return plane_block_of<Bounded, LanesOf<4>>(wall, at, pairs, p, ft, ctx, last, found, begin,
+                                               end);
+}
+
+#if FIBERDEM_DISPATCH
+/// Eight lanes, one AVX-512 instruction per operation.
+template <bool Bounded>
+FIBERDEM_AVX512_LOOP PlanePartial plane_block_8(const PlaneWall& wall, const PlaneNow& at,
+                                                const std::vector<HertzMindlinPair>& pairs,
+                                                const Particles& p, ForceTorque& ft,
+                                                const StepContext& ctx,
+                                                const PlaneWallTerm::Touching& last,
+                                                PlaneWallTerm::Touching& found, std::size_t begin,
+                                                std::size_t end) {
+    return plane_block_of<Bounded, LanesOf<8>>(wall, at, pairs, p, ft, ctx, last, found, begin,
+                                               end);
+}
+#endif
+
+/// The block in the lanes this CPU runs fastest (the same width on every thread).
+template <bool Bounded>
+PlanePartial plane_block(const PlaneWall& wall, const PlaneNow& at,
+                         const std::vector<HertzMindlinPair>& pairs, const Particles& p,
+                         ForceTorque& ft, const StepContext& ctx,
+                         const PlaneWallTerm::Touching& last, PlaneWallTerm::Touching& found,
+                         std::size_t begin, std::size_t end) {
+#if FIBERDEM_DISPATCH
+    if (cpu_runs_avx512())
+        return plane_block_8<Bounded>(wall, at, pairs, p, ft, ctx, last, found, begin, end);
+#elif defined(__AVX512F__) && defined(__AVX512VL__)
+    return plane_block_of<Bounded, LanesOf<8>>(wall, at, pairs, p, ft, ctx, last, found, begin,
+                                               end);
+#endif
+    return plane_block_4<Bounded>(wall, at, pairs, p, ft, ctx, last, found, begin, end);
 }
 
 }  // namespace

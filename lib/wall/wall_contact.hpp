@@ -17,29 +17,53 @@ struct WallContactOutcome {
     double work_power = 0.0;              ///< power the moving wall puts in, F . v_wall [W]
 };
 
+/// What one sphere–wall contact (S = double) or W of them (S = LanesOf<W>) give the sphere.
+template <class S>
+struct WallContactOf {
+    using V = Eigen::Matrix<S, 3, 1>;
+    V force;                            ///< on the sphere [N]
+    V torque;                           ///< on the sphere [N m]
+    S energy, dissipation, work_power;  ///< [J], [W], [W] (WallContactOutcome)
+};
+
+/// A sphere of radius r, velocity v and angular velocity omega touches the wall with overlap
+/// delta [m] > 0 along the unit normal n (from the wall to the sphere centre); the wall's point
+/// there moves at v_wall. The contact point is at the middle of the overlap, x - (r - delta/2) n.
+/// c: the pair's coefficients, with R* = r and m* = m (a wall is infinitely large and heavy).
+/// Advances the history xi.
+template <class S, class C>
+[[gnu::always_inline]] inline WallContactOf<S> wall_contact_of(
+    const C& c, const S& delta, const Eigen::Matrix<S, 3, 1>& n, const S& r,
+    const Eigen::Matrix<S, 3, 1>& v, const Eigen::Matrix<S, 3, 1>& omega,
+    const Eigen::Matrix<S, 3, 1>& v_wall, Eigen::Matrix<S, 3, 1>& xi, double dt) {
+    const Eigen::Matrix<S, 3, 1> arm = -(r - 0.5 * delta) * n;
+    const Eigen::Matrix<S, 3, 1> v_rel = v + omega.cross(arm) - v_wall;
+    const ContactResultOf<S> res =
+        hertz_mindlin<S>(c, ContactKinematicsOf<S>{delta, n, v_rel}, xi, dt);
+    return {res.force_on_a, arm.cross(res.force_on_a), res.energy, res.dissipation,
+            res.force_on_a.dot(v_wall)};
+}
+
 /// Sphere i (free) touches the wall with overlap delta [m] > 0 along the unit normal n (from the
-/// wall to the sphere centre). The contact point is at the middle of the overlap,
-/// x_i - (r_i - delta/2) n. Adds the force and its torque into ft and advances the history xi.
-/// Cost: one hertz_mindlin (about 100 flops) plus the wall velocity when the wall moves.
+/// wall to the sphere centre): wall_contact_of. Adds the force and its torque into ft and
+/// advances the history xi. Cost: one hertz_mindlin (about 100 flops) plus the wall velocity
+/// when the wall moves.
 inline WallContactOutcome wall_contact(const HertzMindlinPair& pair, const Particles& p,
                                        std::size_t i, double delta, const Vec3& n,
                                        const WallMotion& motion, double time, Vec3& xi, double dt,
                                        ForceTorque& ft) {
-    const Vec3 arm = -(p.radius[i] - 0.5 * delta) * n;
-    Vec3 v_rel = p.velocity[i] + p.angular_velocity[i].cross(arm);
-    Vec3 v_wall = Vec3::Zero();
-    if (motion.moving()) {
-        v_wall = motion.point_velocity(p.position[i] + arm, time);
-        v_rel -= v_wall;
-    }
-    // A wall is infinitely large and heavy: R* = r and m* = m, without the four divisions of
-    // HertzMindlinCoefficients::from(pair, r, inf, m, inf) (which gives the same to round-off).
+    const Vec3 v_wall = motion.moving() ? motion.point_velocity(
+                                              p.position[i] - (p.radius[i] - 0.5 * delta) * n, time)
+                                        : Vec3(Vec3::Zero());
+    // R* = r and m* = m, without the four divisions of HertzMindlinCoefficients::from(pair, r,
+    // inf, m, inf) (which gives the same to round-off).
     const HertzMindlinCoefficients c{pair.Y_star, pair.G_star, p.radius[i],
                                      p.mass[i],   pair.beta,   pair.mu};
-    const ContactResult r = hertz_mindlin(c, ContactKinematics{delta, n, v_rel}, xi, dt);
-    ft.force[i] += r.force_on_a;
-    ft.torque[i] += arm.cross(r.force_on_a);
-    return WallContactOutcome{r.force_on_a, r.energy, r.dissipation, r.force_on_a.dot(v_wall)};
+    const WallContactOf<double> o = wall_contact_of<double>(c, delta, n, p.radius[i], p.velocity[i],
+                                                            p.angular_velocity[i], v_wall, xi, dt);
+    ft.force[i] += o.force;
+    ft.torque[i] += o.torque;
+    return WallContactOutcome{o.force, o.energy, o.dissipation, o.work_power};
 }
 
 }  // namespace fiberdem

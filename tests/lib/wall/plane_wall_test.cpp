@@ -15,7 +15,9 @@
 #include "lib/contact/hertz_restitution.hpp"
 #include "lib/force/gravity.hpp"
 #include "lib/simulation.hpp"
+#include "lib/wall/wall_contact.hpp"
 #include "tests/lib/contact/impact_support.hpp"
+#include "tests/lib/test_support.hpp"
 
 using namespace fiberdem;
 
@@ -319,4 +321,57 @@ TEST_CASE(
     REQUIRE(F_ref.norm() > 0.0);
     CHECK((F - F_ref).norm() <= round_off * F_ref.norm());
     CHECK((T - T_ref).norm() <= round_off * F_ref.norm() * radius);
+}
+
+TEST_CASE("plane wall: many spheres at once each get their own scalar contact, two steps running",
+          "[wall][contact][lanes]") {
+    // The plane loop evaluates the spheres in contact several at a time (four, or eight with
+    // AVX-512). 21 spheres on a tilted plane, 17 touching it (two full runs of eight and a part-
+    // filled one), with random overlaps, velocities and spins: each must get the force, torque
+    // and history of wall_contact, the scalar contact, to round-off; their sum is the wall's.
+    test::Random rng(11);
+    const Vec3 n = Vec3(0.2, -0.1, 1.0).normalized();
+    const Vec3 point(0.001, -0.002, 0.0005);
+    const std::vector<ContactMaterial> materials = {material(0.5, 0.4), material(0.7, 0.2)};
+    const PlaneWall wall{point, n, material(0.6, 0.3)};
+    PlaneWallTerm term({wall}, materials, 1.0);
+    const std::vector<HertzMindlinPair> pairs = wall_pairs(wall.material, materials);
+    Particles p;
+    for (int k = 0; k < 21; ++k) {
+        const double r = rng.uniform(0.5e-3, 1.0e-3);
+        const double gap = k % 5 == 3 ? 1e-5 : -rng.uniform(1e-7, 1e-5);  // 4 apart
+        const Vec3 along = n.unitOrthogonal() * (3e-3 * k);
+        p.add(point + along + (r + gap) * n, r, 1000.0 + 100.0 * k, k, k % 2);
+        p.velocity[static_cast<std::size_t>(k)] = rng.vector(0.5);
+        p.angular_velocity[static_cast<std::size_t>(k)] = rng.vector(500.0);
+    }
+    std::vector<Vec3> history(p.size(), Vec3::Zero());
+    constexpr double dt = 1e-6;
+    for (int step = 0; step < 2; ++step) {
+        ForceTorque ft, ref;
+        ft.reset(p.size());
+        ref.reset(p.size());
+        const TermEnergy e = term.compute(p, ft, StepContext{step * dt, dt});
+        double energy = 0.0;
+        Vec3 on_wall = Vec3::Zero();
+        std::size_t touching = 0;
+        for (std::size_t i = 0; i < p.size(); ++i) {
+            const double delta = p.radius[i] - (p.position[i] - point).dot(n);
+            if (delta <= 0.0) continue;
+            const WallContactOutcome o = wall_contact(pairs[p.material[i]], p, i, delta, n,
+                                                      WallMotion{}, step * dt, history[i], dt, ref);
+            energy += o.energy;
+            on_wall -= o.force_on_sphere;
+            ++touching;
+        }
+        REQUIRE(touching == 17);
+        CHECK(term.wall_contacts()[0] == 17);
+        for (std::size_t i = 0; i < p.size(); ++i) {
+            const double F = std::max(ref.force[i].norm(), 1e-300);
+            CHECK((ft.force[i] - ref.force[i]).norm() <= 1e-13 * F);
+            CHECK((ft.torque[i] - ref.torque[i]).norm() <= 1e-13 * F * p.radius[i]);
+        }
+        CHECK(e.potential == Approx(energy).epsilon(1e-13));
+        CHECK((term.wall_forces()[0] - on_wall).norm() <= 1e-13 * on_wall.norm());
+    }
 }
