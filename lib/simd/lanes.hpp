@@ -28,49 +28,42 @@ template <int W>
 struct LanesOf {
     static constexpr int width = W;
     // A GCC vector: every operator is one vector instruction (or a few on narrower hardware),
-    // never a loop the optimiser might keep scalar. Every member is always inlined: the loops
-    // that use LanesOf are compiled for several CPUs (lib/cpu_dispatch.hpp), and a call to a
-    // shared out-of-line copy passes its vectors by another convention than the one the copy
-    // was compiled for (a crash, seen with the plane walls' loop).
+    // never a loop the optimiser might keep scalar. The loops that use LanesOf are compiled for
+    // several CPUs (lib/cpu_dispatch.hpp) and must inline all of it: an out-of-line copy is
+    // compiled for one CPU and called with the vector convention of another (the plane walls'
+    // loop crashed in sqrt so). sqrt and if_greater are forced; forcing every operator too
+    // made the bond kernel 4 % slower. A test checks that the library holds no LanesOf code.
     using Vector = typename VectorOf<W>::type;
     Vector v;
 
     LanesOf() = default;
     // NOLINTNEXTLINE: implicit, so that literals and coefficients mix
-    [[gnu::always_inline]] LanesOf(double x) : v(Vector{} + x) {}
-    [[gnu::always_inline]] explicit LanesOf(Vector x) : v(x) {}
-    [[gnu::always_inline]] double operator[](int k) const { return v[k]; }
-    [[gnu::always_inline]] void set(int k, double x) { v[k] = x; }
+    LanesOf(double x) : v(Vector{} + x) {}
+    explicit LanesOf(Vector x) : v(x) {}
+    double operator[](int k) const { return v[k]; }
+    void set(int k, double x) { v[k] = x; }
 
-    [[gnu::always_inline]] LanesOf& operator+=(const LanesOf& o) {
+    LanesOf& operator+=(const LanesOf& o) {
         v += o.v;
         return *this;
     }
-    [[gnu::always_inline]] LanesOf& operator-=(const LanesOf& o) {
+    LanesOf& operator-=(const LanesOf& o) {
         v -= o.v;
         return *this;
     }
-    [[gnu::always_inline]] LanesOf& operator*=(const LanesOf& o) {
+    LanesOf& operator*=(const LanesOf& o) {
         v *= o.v;
         return *this;
     }
-    [[gnu::always_inline]] LanesOf& operator/=(const LanesOf& o) {
+    LanesOf& operator/=(const LanesOf& o) {
         v /= o.v;
         return *this;
     }
-    [[gnu::always_inline]] friend LanesOf operator+(const LanesOf& a, const LanesOf& b) {
-        return LanesOf(a.v + b.v);
-    }
-    [[gnu::always_inline]] friend LanesOf operator-(const LanesOf& a, const LanesOf& b) {
-        return LanesOf(a.v - b.v);
-    }
-    [[gnu::always_inline]] friend LanesOf operator*(const LanesOf& a, const LanesOf& b) {
-        return LanesOf(a.v * b.v);
-    }
-    [[gnu::always_inline]] friend LanesOf operator/(const LanesOf& a, const LanesOf& b) {
-        return LanesOf(a.v / b.v);
-    }
-    [[gnu::always_inline]] friend LanesOf operator-(const LanesOf& a) { return LanesOf(-a.v); }
+    friend LanesOf operator+(const LanesOf& a, const LanesOf& b) { return LanesOf(a.v + b.v); }
+    friend LanesOf operator-(const LanesOf& a, const LanesOf& b) { return LanesOf(a.v - b.v); }
+    friend LanesOf operator*(const LanesOf& a, const LanesOf& b) { return LanesOf(a.v * b.v); }
+    friend LanesOf operator/(const LanesOf& a, const LanesOf& b) { return LanesOf(a.v / b.v); }
+    friend LanesOf operator-(const LanesOf& a) { return LanesOf(-a.v); }
     /// a > b ? x : y, lane by lane.
     [[gnu::always_inline]] friend LanesOf if_greater(const LanesOf& a, const LanesOf& b,
                                                      const LanesOf& x, const LanesOf& y) {

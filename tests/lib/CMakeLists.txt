@@ -21,3 +21,10 @@ add_executable(lib_tests
 target_link_libraries(lib_tests PRIVATE fiberdem_lib fiberdem_catch_main fiberdem_warnings)
 catch_discover_tests(lib_tests)
 # --- end lib_tests ------------------------------------------------------------------------------
+
+# The hot loops are compiled for several CPUs (lib/cpu_dispatch.hpp) and must inline all of
+# LanesOf (lib/simd/lanes.hpp): an out-of-line copy, shared by the clones, is called with another
+# CPU's vector convention (the plane walls' loop crashed so). No function of the library may
+# name LanesOf.
+add_test(NAME lanes_all_inlined
+  COMMAND sh -c "! '${CMAKE_NM}' -C '$<TARGET_FILE:fiberdem_lib>' | grep -E ' [TtWw] .*LanesOf<'")
