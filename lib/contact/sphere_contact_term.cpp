@@ -6,6 +6,7 @@
 #include <cmath>
 #include <sstream>
 #include <tuple>
+#include <utility>
 
 #include "lib/contact/hertz_time_step.hpp"
 #include "lib/cpu_dispatch.hpp"
@@ -46,6 +47,15 @@ void SphereContactTerm::rebuild(const Particles& p) {
     // pair) rather than hold two lists between rebuilds.
     old_history_ = std::vector<Vec3>();  // not `= {}`, which keeps the capacity
     list_.release_previous();
+    // The row of every pair, so that the contact loop runs over the pairs in one flat loop: the
+    // rows hold about one pair each, and a loop per row mispredicts its end most times.
+    // A new vector: one sized to the new list, not the largest list so far.
+    const std::vector<std::int32_t>& row_start = list_.row_start();
+    std::vector<std::int32_t> row_of(list_.pair_count());
+    for (std::size_t i = 0; i + 1 < row_start.size(); ++i)
+        std::fill(row_of.begin() + row_start[i], row_of.begin() + row_start[i + 1],
+                  static_cast<std::int32_t>(i));
+    row_of_ = std::move(row_of);
     broken_at_build_ = bonds_ != nullptr ? bonds_->broken : 0;
 }
 
@@ -54,6 +64,7 @@ namespace {
 /// What the contact rows read and write besides the spheres.
 struct ContactRows {
     const std::int32_t* row_start;
+    const std::int32_t* row_of;  ///< the row (sphere i) of every pair
     const std::int32_t* partner;
     const HertzMindlinPairTable* pairs;
     Vec3* history;
@@ -131,9 +142,10 @@ template <class L>
     }
 }
 
-/// Rows [begin, end), last row first: every listed pair (i, j > i) of these rows. The pairs
-/// found touching are evaluated L::width at a time (touching_in_lanes), then added in the order
-/// of the rows: i's force and torque go into ft once its row is done; j's go straight into ft
+/// Rows [begin, end): every listed pair (i, j > i) of these rows, last pair first (rows
+/// descending, partners descending within a row). The pairs found touching are evaluated
+/// L::width at a time (touching_in_lanes), then added in that order: i's force and torque go
+/// into ft once its row is done; j's go straight into ft
 /// when j < own_end (j belongs to this thread), else onto `deferred` (in the order made:
 /// descending i).
 ///
@@ -185,24 +197,28 @@ template <class L>
         }
         count = 0;
     };
-    for (std::size_t i = end; i-- > begin;) {
-        const Vec3 x_i = p.position[i];
-        const double r_i = p.radius[i];
-        for (std::int32_t k = c.row_start[i]; k < c.row_start[i + 1]; ++k) {
-            const std::int32_t j = c.partner[k];
-            const Vec3 d = x_i - p.position[j];  // from j to i
-            const double r_sum = r_i + p.radius[j];
-            const double dist2 = d.squaredNorm();
-            if (dist2 >= r_sum * r_sum) {
-                // The contact opened: its history is gone. Most listed pairs are apart and
-                // their history zero already: a store would dirty its cache line for nothing.
-                Vec3& xi = c.history[k];
-                if (xi.x() != 0.0 || xi.y() != 0.0 || xi.z() != 0.0) xi.setZero();
-                continue;
-            }
-            found[count++] = {k, static_cast<std::int32_t>(i), j, d, dist2};
-            if (count == W) add_found();
-        }
+    // The pairs of the rows in one loop, last pair first: rows descending, partners descending
+    // within a row. A pair apart only zeroes a history left from its last contact; a pair in
+    // contact is kept for the lanes, without a branch on which of the two it is (one pair in
+    // ten touches: a branch would mispredict at every one).
+    const Vec3* __restrict x = p.position.data();
+    const double* __restrict radius = p.radius.data();
+    const std::int32_t* __restrict row_of = c.row_of;
+    const std::int32_t* __restrict partner = c.partner;
+    Vec3* __restrict history = c.history;
+    for (std::int32_t k = c.row_start[end]; k-- > c.row_start[begin];) {
+        const std::int32_t i = row_of[k], j = partner[k];
+        const Vec3 d = x[i] - x[j];  // from j to i
+        const double r_sum = radius[i] + radius[j];
+        const double dist2 = d.squaredNorm();
+        const bool touching = dist2 < r_sum * r_sum;
+        Vec3& xi = history[k];
+        // The contact opened: its history is gone. Most listed pairs are apart and their
+        // history zero already: a store would dirty its cache line for nothing.
+        if (!touching && ((xi.x() != 0.0) | (xi.y() != 0.0) | (xi.z() != 0.0))) xi.setZero();
+        found[count] = {k, i, j, d, dist2};
+        count += touching ? 1 : 0;
+        if (count == W) add_found();
     }
     if (count > 0) add_found();
     end_row();
@@ -278,8 +294,8 @@ void SphereContactTerm::prepare(const Particles& p, const StepContext&) {
 void SphereContactTerm::compute_team(const Particles& p, ForceTorque& ft, const StepContext& ctx,
                                      const Team& team) {
     const std::size_t n = p.size();
-    const ContactRows rows{list_.row_start().data(), list_.partner().data(), &pairs_,
-                           history_.data()};
+    const ContactRows rows{list_.row_start().data(), row_of_.data(), list_.partner().data(),
+                           &pairs_, history_.data()};
     // Thread t takes the rows of its own range of spheres (team_range, the split of every
     // loop in lib/parallel.hpp), so that its spheres stay in its core's cache. Pairs reaching into
     // a later range leave the partner's force for its owner, who adds it after the barrier.

@@ -54,7 +54,8 @@ class SphereContactTerm final : public TeamForceTerm {
     const NeighborList& neighbor_list() const { return list_; }
     /// Bytes the list and the tangential histories hold between steps (capacities).
     std::size_t held_bytes() const {
-        return list_.held_bytes() + sizeof(Vec3) * (history_.capacity() + old_history_.capacity());
+        return list_.held_bytes() + sizeof(Vec3) * (history_.capacity() + old_history_.capacity()) +
+               sizeof(std::int32_t) * row_of_.capacity();
     }
     /// Wall time spent rebuilding the neighbour list so far [s].
     double rebuild_seconds() const { return rebuild_seconds_; }
@@ -90,6 +91,7 @@ class SphereContactTerm final : public TeamForceTerm {
     NeighborList list_;
     std::size_t broken_at_build_ = 0;
     std::vector<Vec3> history_, old_history_;
+    std::vector<std::int32_t> row_of_;             ///< the row (sphere i) of every listed pair
     std::vector<std::vector<Deferred>> deferred_;  ///< per thread: forces for later ranges
     double rebuild_seconds_ = 0.0;
     std::vector<Partial> partial_;  ///< per block of rows, added in block order

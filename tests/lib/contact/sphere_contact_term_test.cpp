@@ -401,9 +401,10 @@ TEST_CASE("sphere contacts: between rebuilds only the current list and its histo
     std::size_t most_pairs = 0, most_held = 0, wrong = 0;
     for (int s = 0; s < 300; ++s) {
         sim.step();
-        // Row starts, partners and the positions at the build (float), one history per pair.
+        // Row starts, partners and the positions at the build (float), one history and one row
+        // index per pair.
         const std::size_t pairs = list.pair_count();
-        const std::size_t expected = 4 * (n + 1) + 4 * pairs + 12 * n + 24 * pairs;
+        const std::size_t expected = 4 * (n + 1) + 4 * pairs + 12 * n + 24 * pairs + 4 * pairs;
         wrong += term->held_bytes() != expected ? 1 : 0;
         most_pairs = std::max(most_pairs, pairs);
         most_held = std::max(most_held, term->held_bytes());
