@@ -145,15 +145,14 @@ template <class L>
 /// Rows [begin, end): every listed pair (i, j > i) of these rows, last pair first (rows
 /// descending, partners descending within a row). The pairs found touching are evaluated
 /// L::width at a time (touching_in_lanes), then added in that order: i's force and torque go
-/// into ft once its row is done; j's go straight into ft
-/// when j < own_end (j belongs to this thread), else onto `deferred` (in the order made:
-/// descending i).
+/// into ft once its row is done; j's go straight into ft when j < own_end (j belongs to this
+/// thread), else onto `deferred` (in the order made: descending i).
 ///
 /// Sphere j thus receives, after the bonds and gravity: its own row's sum, then one term per
 /// pair (i < j, j) in descending i, whatever the split into threads (compute() adds the
 /// deferred terms after the direct ones, in descending i too): the same additions in the same
 /// order, so that every thread count gives the same bits. Every pair takes the same lanes'
-/// arithmetic, whichever lane it falls in. The energy is summed in row order.
+/// arithmetic, whichever lane it falls in. The energy is summed in the loop's order.
 template <class L>
 [[gnu::always_inline]] inline SphereContactTerm::Partial contact_rows_of(
     const Particles& p, ForceTorque& ft, const ContactRows& c, double dt, std::size_t begin,
@@ -205,7 +204,7 @@ template <class L>
     const double* __restrict radius = p.radius.data();
     const std::int32_t* __restrict row_of = c.row_of;
     const std::int32_t* __restrict partner = c.partner;
-    Vec3* __restrict history = c.history;
+    Vec3* history = c.history;  // not __restrict: touching_in_lanes writes it too
     for (std::int32_t k = c.row_start[end]; k-- > c.row_start[begin];) {
         const std::int32_t i = row_of[k], j = partner[k];
         const Vec3 d = x[i] - x[j];  // from j to i

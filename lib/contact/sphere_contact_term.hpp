@@ -18,8 +18,9 @@ namespace fiberdem {
 /// half the skin or a bond has broken since the last build. The tangential history is one Vec3
 /// per listed pair, carried over to the new list at every rebuild (pairs that stay listed keep
 /// it), rotated onto the current tangent plane at every step and dropped when the contact opens.
-/// Cost per listed pair: one squared distance; per contact one hertz_mindlin (about 100 flops),
-/// 2 gathers and 2 scatters. No allocation per step once the contacts stop growing. Each thread
+/// Cost per listed pair: one squared distance, in one flat loop over the pairs; per contact one
+/// hertz_mindlin (about 100 flops) in lanes of four or eight contacts, 2 gathers and 2
+/// scatters. No allocation per step once the contacts stop growing. Each thread
 /// (lib/parallel.hpp) takes the rows of its own range of spheres and adds both spheres' forces
 /// at once; a partner in a later range gets its force after a barrier, from its owner, so that
 /// no two threads write one sphere and every sum has the same order on any number of threads.
