@@ -126,12 +126,26 @@ template <bool Bounded, class L>
     // Spheres eight at a time: first whether any of them can touch (|h| < r for a plate, h < r
     // for a plane), without a branch per sphere; most spheres of a pile are far from its walls.
     constexpr std::size_t chunk = 8;
+    const Vec3* __restrict x = p.position.data();
+    const double* __restrict radius = p.radius.data();
+    // h = x . n - point . n, which rounds differently from (x - point) . n below: the screen
+    // allows for that (1e-12 of the terms, far above their rounding), so that it never skips a
+    // sphere the exact test would take.
+    const double offset = at.point.dot(at.normal);
+    auto can_touch = [&](std::size_t i) {
+        const double x_n = x[i].dot(at.normal);
+        const double h = x_n - offset;
+        const double reach = radius[i] + 1e-12 * (std::abs(x_n) + std::abs(offset));
+        return Bounded ? std::abs(h) < reach : h < reach;
+    };
     for (std::size_t c0 = begin; c0 < end; c0 += chunk) {
         const std::size_t c1 = std::min(end, c0 + chunk);
         bool near = false;
-        for (std::size_t i = c0; i < c1; ++i) {
-            const double h = (p.position[i] - at.point).dot(at.normal);
-            near |= Bounded ? std::abs(h) < p.radius[i] : h < p.radius[i];
+        if (c1 - c0 == chunk) {
+            // A whole chunk: a fixed count, which the compiler unrolls into straight code.
+            for (std::size_t k = 0; k < chunk; ++k) near |= can_touch(c0 + k);
+        } else {
+            for (std::size_t i = c0; i < c1; ++i) near |= can_touch(i);
         }
         if (!near) continue;
         for (std::size_t i = c0; i < c1; ++i) {
