@@ -122,34 +122,13 @@ template <bool Bending, bool Damping, class L>
     }
 }
 
-/// Four lanes, for any x86-64 (and for AVX2 and AVX-512 in the clones, lib/cpu_dispatch.hpp).
-template <bool Bending, bool Damping>
-FIBERDEM_HOT_LOOP void bond_groups_4(const Particles& p, const Bonds& bonds, std::size_t g_begin,
-                                     std::size_t g_end, BondSink& sink) {
-    bond_groups_of<Bending, Damping, LanesOf<4>>(p, bonds, g_begin, g_end, sink);
-}
-
-#if FIBERDEM_DISPATCH
-/// Eight lanes, one AVX-512 instruction per operation, whose 32 registers hold them: 9 % faster
-/// than four lanes there, 8 % slower than four with AVX2 (docs/performance.md).
-template <bool Bending, bool Damping>
-FIBERDEM_AVX512_LOOP void bond_groups_8(const Particles& p, const Bonds& bonds, std::size_t g_begin,
-                                        std::size_t g_end, BondSink& sink) {
-    bond_groups_of<Bending, Damping, LanesOf<8>>(p, bonds, g_begin, g_end, sink);
-}
-#endif
-
-/// The groups [g_begin, g_end) in the lanes this CPU runs fastest. A machine always takes the
-/// same width, so every thread gets the same bits.
+/// The groups [g_begin, g_end) in the lanes this CPU runs fastest (in_fastest_lanes).
 template <bool Bending, bool Damping>
 void bond_groups(const Particles& p, const Bonds& bonds, std::size_t g_begin, std::size_t g_end,
                  BondSink& sink) {
-#if FIBERDEM_DISPATCH
-    if (cpu_runs_avx512()) return bond_groups_8<Bending, Damping>(p, bonds, g_begin, g_end, sink);
-#elif defined(__AVX512F__) && defined(__AVX512VL__)
-    return bond_groups_of<Bending, Damping, LanesOf<8>>(p, bonds, g_begin, g_end, sink);
-#endif
-    bond_groups_4<Bending, Damping>(p, bonds, g_begin, g_end, sink);
+    in_fastest_lanes([&]<class L>() FIBERDEM_LANES_LOOP {
+        bond_groups_of<Bending, Damping, L>(p, bonds, g_begin, g_end, sink);
+    });
 }
 
 template <bool Bending, bool Damping>

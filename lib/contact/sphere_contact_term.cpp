@@ -224,34 +224,14 @@ template <class L>
     return part;
 }
 
-/// Four lanes, for any x86-64 (and for AVX2 and AVX-512 in the clones, lib/cpu_dispatch.hpp).
-FIBERDEM_HOT_LOOP SphereContactTerm::Partial contact_rows_4(
-    const Particles& p, ForceTorque& ft, const ContactRows& c, double dt, std::size_t begin,
-    std::size_t end, std::size_t own_end, std::vector<SphereContactTerm::Deferred>& deferred) {
-    return contact_rows_of<LanesOf<4>>(p, ft, c, dt, begin, end, own_end, deferred);
-}
-
-#if FIBERDEM_DISPATCH
-/// Eight lanes, one AVX-512 instruction per operation.
-FIBERDEM_AVX512_LOOP SphereContactTerm::Partial contact_rows_8(
-    const Particles& p, ForceTorque& ft, const ContactRows& c, double dt, std::size_t begin,
-    std::size_t end, std::size_t own_end, std::vector<SphereContactTerm::Deferred>& deferred) {
-    return contact_rows_of<LanesOf<8>>(p, ft, c, dt, begin, end, own_end, deferred);
-}
-#endif
-
-/// The rows in the lanes this CPU runs fastest. A machine always takes the same width, so every
-/// thread gets the same bits.
+/// The rows in the lanes this CPU runs fastest (in_fastest_lanes).
 SphereContactTerm::Partial contact_rows(const Particles& p, ForceTorque& ft, const ContactRows& c,
                                         double dt, std::size_t begin, std::size_t end,
                                         std::size_t own_end,
                                         std::vector<SphereContactTerm::Deferred>& deferred) {
-#if FIBERDEM_DISPATCH
-    if (cpu_runs_avx512()) return contact_rows_8(p, ft, c, dt, begin, end, own_end, deferred);
-#elif defined(__AVX512F__) && defined(__AVX512VL__)
-    return contact_rows_of<LanesOf<8>>(p, ft, c, dt, begin, end, own_end, deferred);
-#endif
-    return contact_rows_4(p, ft, c, dt, begin, end, own_end, deferred);
+    return in_fastest_lanes([&]<class L>() FIBERDEM_LANES_LOOP {
+        return contact_rows_of<L>(p, ft, c, dt, begin, end, own_end, deferred);
+    });
 }
 
 }  // namespace

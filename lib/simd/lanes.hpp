@@ -10,6 +10,8 @@
 #include <cmath>
 #include <utility>
 
+#include "lib/cpu_dispatch.hpp"
+
 namespace fiberdem {
 
 /// GCC vectors of W doubles (spelled out per W: GCC drops vector_size on a dependent type).
@@ -138,6 +140,40 @@ template <class L>
 [[gnu::always_inline]] inline Eigen::Matrix<double, 3, 1> lane(const Eigen::Matrix<L, 3, 1>& x,
                                                                int k) {
     return {x[0][k], x[1][k], x[2][k]};
+}
+
+/// A lambda to give in_fastest_lanes: []<class L>() FIBERDEM_LANES_LOOP { ... }. Always
+/// inlined, so that the clone that calls it compiles all of it for its CPU.
+#define FIBERDEM_LANES_LOOP __attribute__((always_inline))
+
+namespace detail {
+/// Four lanes, for any x86-64 (and for AVX2 and AVX-512 in the clones, lib/cpu_dispatch.hpp).
+template <class Loop>
+FIBERDEM_HOT_LOOP decltype(auto) in_lanes_4(Loop& loop) {
+    return loop.template operator()<LanesOf<4>>();
+}
+#if FIBERDEM_DISPATCH
+/// Eight lanes, one AVX-512 instruction per operation, whose 32 registers hold them.
+template <class Loop>
+FIBERDEM_AVX512_LOOP decltype(auto) in_lanes_8(Loop& loop) {
+    return loop.template operator()<LanesOf<8>>();
+}
+#endif
+}  // namespace detail
+
+/// Runs loop.template operator()<L>() in the lanes this CPU runs fastest: L = LanesOf<8> with
+/// AVX-512 (eight lanes are one instruction, and its 32 registers hold the kernels' values),
+/// LanesOf<4> elsewhere (eight would be two AVX instructions and spill: the bond loop was 8 %
+/// slower so, docs/performance.md). The width is chosen once per machine, so every thread
+/// gets the same bits. The bond, contact and wall loops run this way.
+template <class Loop>
+decltype(auto) in_fastest_lanes(Loop&& loop) {
+#if FIBERDEM_DISPATCH
+    if (cpu_runs_avx512()) return detail::in_lanes_8(loop);
+#elif defined(__AVX512F__) && defined(__AVX512VL__)
+    return loop.template operator()<LanesOf<8>>();
+#endif
+    return detail::in_lanes_4(loop);
 }
 
 }  // namespace fiberdem

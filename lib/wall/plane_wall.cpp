@@ -199,49 +199,16 @@ template <bool Bounded, class L>
     return part;
 }
 
-/// Four lanes, for any x86-64 (and for AVX2 and AVX-512 in the clones, lib/cpu_dispatch.hpp).
-template <bool Bounded>
-FIBERDEM_HOT_LOOP PlanePartial plane_block_4(const PlaneWall& wall, const PlaneNow& at,
-                                             const std::vector<HertzMindlinPair>& pairs,
-                                             const Particles& p, ForceTorque& ft,
-                                             const StepContext& ctx,
-                                             const PlaneWallTerm::Touching& last,
-                                             PlaneWallTerm::Touching& found, std::size_t begin,
-                                             std::size_t end) {
-    return plane_block_of<Bounded, LanesOf<4>>(wall, at, pairs, p, ft, ctx, last, found, begin,
-                                               end);
-}
-
-#if FIBERDEM_DISPATCH
-/// Eight lanes, one AVX-512 instruction per operation.
-template <bool Bounded>
-FIBERDEM_AVX512_LOOP PlanePartial plane_block_8(const PlaneWall& wall, const PlaneNow& at,
-                                                const std::vector<HertzMindlinPair>& pairs,
-                                                const Particles& p, ForceTorque& ft,
-                                                const StepContext& ctx,
-                                                const PlaneWallTerm::Touching& last,
-                                                PlaneWallTerm::Touching& found, std::size_t begin,
-                                                std::size_t end) {
-    return plane_block_of<Bounded, LanesOf<8>>(wall, at, pairs, p, ft, ctx, last, found, begin,
-                                               end);
-}
-#endif
-
-/// The block in the lanes this CPU runs fastest (the same width on every thread).
+/// The block in the lanes this CPU runs fastest (in_fastest_lanes).
 template <bool Bounded>
 PlanePartial plane_block(const PlaneWall& wall, const PlaneNow& at,
                          const std::vector<HertzMindlinPair>& pairs, const Particles& p,
                          ForceTorque& ft, const StepContext& ctx,
                          const PlaneWallTerm::Touching& last, PlaneWallTerm::Touching& found,
                          std::size_t begin, std::size_t end) {
-#if FIBERDEM_DISPATCH
-    if (cpu_runs_avx512())
-        return plane_block_8<Bounded>(wall, at, pairs, p, ft, ctx, last, found, begin, end);
-#elif defined(__AVX512F__) && defined(__AVX512VL__)
-    return plane_block_of<Bounded, LanesOf<8>>(wall, at, pairs, p, ft, ctx, last, found, begin,
-                                               end);
-#endif
-    return plane_block_4<Bounded>(wall, at, pairs, p, ft, ctx, last, found, begin, end);
+    return in_fastest_lanes([&]<class L>() FIBERDEM_LANES_LOOP {
+        return plane_block_of<Bounded, L>(wall, at, pairs, p, ft, ctx, last, found, begin, end);
+    });
 }
 
 }  // namespace
