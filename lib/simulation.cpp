@@ -89,10 +89,10 @@ TermEnergy Simulation::evaluate_forces(double dt) {
     return sum;
 }
 
-std::function<void(std::size_t, std::size_t)> Simulation::start_drift_watch() {
+std::function<void(std::size_t, std::size_t, double)> Simulation::start_drift_watch() {
     for (ForceTerm* w : drift_watchers_) w->before_drift(p_);
-    return [this](std::size_t begin, std::size_t end) {
-        for (ForceTerm* w : drift_watchers_) w->after_drift(p_, begin, end);
+    return [this](std::size_t begin, std::size_t end, double moved) {
+        for (ForceTerm* w : drift_watchers_) w->after_drift(p_, begin, end, moved);
     };
 }
 
@@ -114,7 +114,7 @@ TermEnergy Simulation::evaluate_forces_and_kick(VelocityVerlet::Motion& motion, 
         lap(term_seconds[k]);
     }
     integrator_.prepare_kick(p_);
-    std::function<void(std::size_t, std::size_t)> watch;
+    std::function<void(std::size_t, std::size_t, double)> watch;
     if (drift_next) {
         watch = start_drift_watch();
         integrator_.prepare_drift(p_);

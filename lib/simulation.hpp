@@ -80,7 +80,7 @@ class Simulation {
     TermEnergy evaluate_forces_and_kick(VelocityVerlet::Motion& motion, bool drift_next);
     /// The drift watchers' before_drift; returns what the drift calls on each block after it
     /// (their after_drift).
-    std::function<void(std::size_t, std::size_t)> start_drift_watch();
+    std::function<void(std::size_t, std::size_t, double)> start_drift_watch();
     void check();
 
     Particles& p_;

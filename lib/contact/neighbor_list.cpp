@@ -10,18 +10,17 @@
 
 namespace fiberdem {
 
-FIBERDEM_HOT_LOOP bool NeighborList::moved_far(const Particles& p, std::size_t begin,
-                                               std::size_t end) const {
+FIBERDEM_HOT_LOOP double NeighborList::farthest2(const Particles& p, std::size_t begin,
+                                                 std::size_t end) const {
     // Every sphere of the block, with no early exit: a branch per sphere would keep the loop
     // from being vectorised, and a block is 512 spheres.
     const Vec3* __restrict x = p.position.data();
     const Eigen::Vector3f* __restrict x0 = x_at_build_.data();
     const Vec3 origin = origin_;
-    const double allowed2 = allowed2_;
-    int far = 0;
+    double far2 = 0.0;
     for (std::size_t i = begin; i < end; ++i)
-        far |= (x[i] - origin - x0[i].cast<double>()).squaredNorm() > allowed2 ? 1 : 0;
-    return far != 0;
+        far2 = std::max(far2, (x[i] - origin - x0[i].cast<double>()).squaredNorm());
+    return far2;
 }
 
 bool NeighborList::stale(const Particles& p) const {
@@ -66,6 +65,9 @@ void NeighborList::build(const Particles& p, const PairExclusions& exclusions) {
     for (std::size_t i = 0; i < n; ++i) x_at_build_[i] = (p.position[i] - lo).cast<float>();
     const double rounding = std::sqrt(3.0) * 1.01 * 0x1p-24 * extent.maxCoeff();
     allowed2_ = sqr(std::max(0.0, 0.5 * skin_ - rounding));
+    // 2^-50: four units in the last place of a coordinate as large as the box's far corner,
+    // with room for the spheres to move on.
+    position_rounding_ = 0x1p-50 * 2.0 * (lo.cwiseAbs().maxCoeff() + extent.maxCoeff());
     const std::size_t max_cells = 8 * n + 64;
     double h = 2.0 * r_max + skin_;
     std::array<std::size_t, 3> dims{};

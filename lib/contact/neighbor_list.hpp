@@ -25,7 +25,16 @@ class NeighborList {
     /// The parts of stale(): whether the list was built for these spheres at all, and whether
     /// one of the spheres [begin, end) has moved more than skin/2 since (fits(p) must hold).
     bool fits(const Particles& p) const { return builds_ > 0 && x_at_build_.size() == p.size(); }
-    bool moved_far(const Particles& p, std::size_t begin, std::size_t end) const;
+    bool moved_far(const Particles& p, std::size_t begin, std::size_t end) const {
+        return farthest2(p, begin, end) > allowed2_;
+    }
+    /// The largest squared distance [m^2] a sphere of [begin, end) is from where the last build
+    /// saw it (to the rounding of the stored positions), and the largest allowed.
+    double farthest2(const Particles& p, std::size_t begin, std::size_t end) const;
+    double allowed2() const { return allowed2_; }
+    /// How much a drift step may move a sphere beyond the step it computes: the rounding of
+    /// the new position (a few units in the last place of the largest coordinate at the build).
+    double position_rounding() const { return position_rounding_; }
 
     /// Rebuilds the list: pairs with |x_i - x_j| < r_i + r_j + skin. Cells are at least
     /// 2 r_max + skin wide; spheres are binned by a counting sort (O(N)), each scans its 27
@@ -80,7 +89,8 @@ class NeighborList {
     // box (12 bytes per sphere, not 24); the move allowed is skin/2 less their rounding.
     std::vector<Eigen::Vector3f> x_at_build_;
     Vec3 origin_ = Vec3::Zero();
-    double allowed2_ = 0.0;  ///< largest squared move that keeps the list valid [m^2]
+    double allowed2_ = 0.0;           ///< largest squared move that keeps the list valid [m^2]
+    double position_rounding_ = 0.0;  ///< [m], see position_rounding()
     std::vector<std::int32_t> row_start_, partner_;
     std::vector<std::int32_t> old_row_start_, old_partner_;
 };

@@ -4,6 +4,7 @@
 #include <cassert>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <tuple>
 #include <utility>
@@ -56,6 +57,10 @@ void SphereContactTerm::rebuild(const Particles& p) {
         std::fill(row_of.begin() + row_start[i], row_of.begin() + row_start[i + 1],
                   static_cast<std::int32_t>(i));
     row_of_ = std::move(row_of);
+    // Not yet known to the bound: the first watched drift measures it (the stored positions
+    // are rounded, so it is not zero).
+    reach_.assign(block_count(p.size()), std::numeric_limits<double>::infinity());
+    allowed_ = std::sqrt(list_.allowed2());
     broken_at_build_ = bonds_ != nullptr ? bonds_->broken : 0;
 }
 
@@ -253,8 +258,24 @@ void SphereContactTerm::before_drift(const Particles& p) {
     moved_far_.assign(drift_watched_ ? block_count(p.size()) : 0, 0);
 }
 
-void SphereContactTerm::after_drift(const Particles& p, std::size_t begin, std::size_t end) {
-    if (drift_watched_) moved_far_[begin / parallel_block] = list_.moved_far(p, begin, end);
+void SphereContactTerm::after_drift(const Particles& p, std::size_t begin, std::size_t end,
+                                    double moved) {
+    if (!drift_watched_) return;
+    // A bound on the block's largest distance from the build: the last one measured plus every
+    // drift's largest step since (and their rounding). The pass over the block that measures
+    // it (a distance per sphere, 2 ns each at 50,000 spheres, where the positions at the build
+    // come from memory) runs only once the bound reaches the allowance: it decides as before,
+    // at the same steps.
+    const std::size_t b = begin / parallel_block;
+    double& reach = reach_[b];
+    reach += (1.0 + 1e-9) * moved + list_.position_rounding();
+    if (reach < (1.0 - 1e-9) * allowed_) {
+        moved_far_[b] = 0;
+        return;
+    }
+    const double far2 = list_.farthest2(p, begin, end);
+    moved_far_[b] = far2 > list_.allowed2() ? 1 : 0;
+    reach = (1.0 + 1e-9) * std::sqrt(far2);
 }
 
 void SphereContactTerm::prepare(const Particles& p, const StepContext&) {
@@ -263,6 +284,9 @@ void SphereContactTerm::prepare(const Particles& p, const StepContext&) {
     const bool stale = drift_watched_
                            ? std::find(moved_far_.begin(), moved_far_.end(), 1) != moved_far_.end()
                            : list_.stale(p);
+    // Spheres moved without a watched drift have left the bounds behind: measure them again.
+    if (!drift_watched_)
+        std::fill(reach_.begin(), reach_.end(), std::numeric_limits<double>::infinity());
     drift_watched_ = false;
     if (bonds_changed() || stale) timed_rebuild(p);
     // Every block is written by the thread whose range holds it (ranges are whole blocks).

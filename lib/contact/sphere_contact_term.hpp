@@ -44,7 +44,7 @@ class SphereContactTerm final : public TeamForceTerm {
     /// The stale check, block by block right after the drift (while the positions are in cache).
     bool watches_drift() const override { return true; }
     void before_drift(const Particles& p) override;
-    void after_drift(const Particles& p, std::size_t begin, std::size_t end) override;
+    void after_drift(const Particles& p, std::size_t begin, std::size_t end, double moved) override;
     std::vector<TimeStepLimit> time_step_limits(const Particles& p) const override;
     bool centre_of_mass_neutral() const override { return true; }
 
@@ -99,6 +99,10 @@ class SphereContactTerm final : public TeamForceTerm {
     /// Per block of parallel_block spheres: moved more than skin/2 in the last drift. Valid
     /// from before_drift until the next prepare, and only when the list fitted the spheres.
     std::vector<std::uint8_t> moved_far_;
+    /// Per block: no sphere of the block is farther than this from where the last build saw it
+    /// [m] (an upper bound; infinite when not known). Valid while the list fits the spheres.
+    std::vector<double> reach_;
+    double allowed_ = 0.0;  ///< sqrt(list_.allowed2()) [m]
     bool drift_watched_ = false;
     std::size_t contacts_ = 0;
     double max_overlap_ = 0.0;

@@ -76,11 +76,13 @@ class ForceTerm {
     /// A term that watches the drift (the contact list's stale check) sees every block of
     /// spheres right after the integrator moved it, on the thread that moved it, while the
     /// block is still in that core's cache: Simulation::step calls before_drift (one thread),
-    /// then after_drift(p, begin, end) for each block of parallel_block spheres (any thread).
-    /// Nothing moves the spheres between the drift and the next compute.
+    /// then after_drift(p, begin, end, moved) for each block of parallel_block spheres (any
+    /// thread), where no sphere of the block moved farther than `moved` [m] in that drift. The
+    /// spheres move only by the drift: nothing moves them between two steps.
     virtual bool watches_drift() const { return false; }
     virtual void before_drift(const Particles&) {}
-    virtual void after_drift(const Particles&, std::size_t /*begin*/, std::size_t /*end*/) {}
+    virtual void after_drift(const Particles&, std::size_t /*begin*/, std::size_t /*end*/,
+                             double /*moved*/) {}
 };
 
 /// A term whose evaluation comes in three parts: prepare() on one thread, compute_team() on

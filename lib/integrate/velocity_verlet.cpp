@@ -1,5 +1,8 @@
 #include "lib/integrate/velocity_verlet.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 #include "lib/cpu_dispatch.hpp"
 #include "lib/parallel.hpp"
 
@@ -17,10 +20,12 @@ void VelocityVerlet::cache_inverse_masses(const Particles& p) {
 
 namespace {
 
-FIBERDEM_HOT_LOOP void kick_drift_range(Particles& p, ForceTorque& ft, double dt,
-                                        const double* inv_mass, const double* inv_inertia,
-                                        Vec3* v_half, Vec3* omega_half, std::size_t begin,
-                                        std::size_t end) {
+/// Returns the largest squared step dt v_half of the block's spheres [m^2]: how far the drift
+/// moved them, for the contact list's stale check (its maximum needs no order).
+FIBERDEM_HOT_LOOP double kick_drift_range(Particles& p, ForceTorque& ft, double dt,
+                                          const double* inv_mass, const double* inv_inertia,
+                                          Vec3* v_half, Vec3* omega_half, std::size_t begin,
+                                          std::size_t end) {
     const double h = 0.5 * dt;
     // Raw, non-aliasing pointers: through the vectors the compiler must reload every array's
     // address after each store (a store could change a vector's own pointer).
@@ -31,6 +36,7 @@ FIBERDEM_HOT_LOOP void kick_drift_range(Particles& p, ForceTorque& ft, double dt
     Vec3* __restrict force = ft.force.data();
     Vec3* __restrict torque = ft.torque.data();
     const std::uint8_t* __restrict fixed = p.fixed.data();
+    double vh2 = 0.0;
     for (std::size_t i = begin; i < end; ++i) {
         const Vec3 a = inv_mass[i] * force[i];
         const Vec3 alpha = inv_inertia[i] * torque[i];
@@ -44,6 +50,7 @@ FIBERDEM_HOT_LOOP void kick_drift_range(Particles& p, ForceTorque& ft, double dt
         v_half[i] = vh;
         omega_half[i] = wh;
         x[i] += dt * vh;
+        vh2 = std::max(vh2, vh.squaredNorm());
         // Isotropic inertia: omega is constant during the drift, so the rotation is exact.
         // |q|^2 = 1 + O(1e-16): one Newton step for 1/|q| renormalises to round-off without a
         // square root or a division. It is applied to the old orientation, before the rotation
@@ -55,6 +62,7 @@ FIBERDEM_HOT_LOOP void kick_drift_range(Particles& p, ForceTorque& ft, double dt
         v[i] = vh + h * a;
         omega[i] = wh + h * alpha;
     }
+    return dt * dt * vh2;
 }
 
 FIBERDEM_HOT_LOOP VelocityVerlet::Motion kick_range(Particles& p, const ForceTorque& ft, double dt,
@@ -99,13 +107,14 @@ void VelocityVerlet::prepare_drift(const Particles& p) {
     omega_half_.resize(p.size());
 }
 
-void VelocityVerlet::kick_drift(Particles& p, ForceTorque& ft, double dt,
-                                const std::function<void(std::size_t, std::size_t)>& after_block) {
+void VelocityVerlet::kick_drift(
+    Particles& p, ForceTorque& ft, double dt,
+    const std::function<void(std::size_t, std::size_t, double)>& after_block) {
     prepare_drift(p);
     parallel_blocks(p.size(), [&](std::size_t begin, std::size_t end) {
-        kick_drift_range(p, ft, dt, inv_mass_.data(), inv_inertia_.data(), v_half_.data(),
-                         omega_half_.data(), begin, end);
-        after_block(begin, end);
+        const double step2 = kick_drift_range(p, ft, dt, inv_mass_.data(), inv_inertia_.data(),
+                                              v_half_.data(), omega_half_.data(), begin, end);
+        after_block(begin, end, std::sqrt(step2));
     });
 }
 
@@ -124,13 +133,13 @@ void VelocityVerlet::kick_team(Particles& p, const ForceTorque& ft, double dt, c
 
 void VelocityVerlet::kick_then_drift_team(
     Particles& p, ForceTorque& ft, double dt, const Team& team,
-    const std::function<void(std::size_t, std::size_t)>& after_block) {
+    const std::function<void(std::size_t, std::size_t, double)>& after_block) {
     motion_.compute(p.size(), team, [&](std::size_t begin, std::size_t end) {
         const Motion m = kick_range(p, ft, dt, inv_mass_.data(), inv_inertia_.data(),
                                     v_half_.data(), omega_half_.data(), begin, end);
-        kick_drift_range(p, ft, dt, inv_mass_.data(), inv_inertia_.data(), v_half_.data(),
-                         omega_half_.data(), begin, end);
-        after_block(begin, end);
+        const double step2 = kick_drift_range(p, ft, dt, inv_mass_.data(), inv_inertia_.data(),
+                                              v_half_.data(), omega_half_.data(), begin, end);
+        after_block(begin, end, std::sqrt(step2));
         return m;
     });
 }

@@ -15,10 +15,10 @@ class VelocityVerlet {
   public:
     /// First half: half kick and drift of every free sphere; leaves the predicted velocities in
     /// p.velocity and p.angular_velocity for the force evaluation, and ft zeroed for it. Calls
-    /// after_block(begin, end) on each block of spheres right after it has moved, on the thread
-    /// that moved it.
+    /// after_block(begin, end, moved) on each block of spheres right after it has moved, on the
+    /// thread that moved it; no sphere of the block moved farther than `moved` [m].
     void kick_drift(Particles& p, ForceTorque& ft, double dt,
-                    const std::function<void(std::size_t, std::size_t)>& after_block);
+                    const std::function<void(std::size_t, std::size_t, double)>& after_block);
 
     /// Kinetic energy (translation + rotation) [J] and linear momentum [kg m/s] of a state.
     struct Motion {
@@ -41,12 +41,13 @@ class VelocityVerlet {
     void kick_team(Particles& p, const ForceTorque& ft, double dt, const Team& team);
     Motion kick_total() const { return motion_.total(); }
     /// kick_team, then on each of the thread's blocks at once the next step's kick_drift and
-    /// after_block(begin, end): one pass over the spheres for the two, while each block is in
-    /// cache (Simulation::step with then_step). prepare_kick and prepare_drift on one thread
+    /// after_block(begin, end, moved): one pass over the spheres for the two, while each block is
+    /// in cache (Simulation::step with then_step). prepare_kick and prepare_drift on one thread
     /// first. The same bits as kick, then kick_drift.
     void prepare_drift(const Particles& p);
-    void kick_then_drift_team(Particles& p, ForceTorque& ft, double dt, const Team& team,
-                              const std::function<void(std::size_t, std::size_t)>& after_block);
+    void kick_then_drift_team(
+        Particles& p, ForceTorque& ft, double dt, const Team& team,
+        const std::function<void(std::size_t, std::size_t, double)>& after_block);
 
   private:
     /// 1/m and 1/I, cached on first use: masses are constant during a run.
