@@ -20,12 +20,25 @@ void VelocityVerlet::cache_inverse_masses(const Particles& p) {
 
 namespace {
 
-/// Returns the largest squared step dt v_half of the block's spheres [m^2]: how far the drift
-/// moved them, for the contact list's stale check (its maximum needs no order).
-FIBERDEM_HOT_LOOP double kick_drift_range(Particles& p, ForceTorque& ft, double dt,
-                                          const double* inv_mass, const double* inv_inertia,
-                                          Vec3* v_half, Vec3* omega_half, std::size_t begin,
-                                          std::size_t end) {
+/// What a run of the sphere update gives: the kinetic energy and momentum after the kick, and
+/// the largest squared step of the drift [m^2] (for the contact list's stale check; a maximum
+/// needs no order).
+struct UpdateRange {
+    VelocityVerlet::Motion motion;
+    double step2 = 0.0;
+};
+
+/// Spheres [begin, end): with Kick, this step's second half kick (the new forces), its kinetic
+/// energy and momentum; with Drift, then the next step's half kick and drift with the exact
+/// rotation, the forces zeroed for the next evaluation. Both in one loop (Simulation::step's
+/// team) need one pass over the spheres for the two: the same arithmetic, 11 % less time at
+/// 50,000 spheres, whose arrays come from memory (docs/performance.md).
+/// FT: ForceTorque, or const ForceTorque for the kick alone (which leaves the forces for the
+/// output).
+template <bool Kick, bool Drift, class FT>
+FIBERDEM_HOT_LOOP UpdateRange update_range(Particles& p, FT& ft, double dt, const double* inv_mass,
+                                           const double* inv_inertia, Vec3* v_half,
+                                           Vec3* omega_half, std::size_t begin, std::size_t end) {
     const double h = 0.5 * dt;
     // Raw, non-aliasing pointers: through the vectors the compiler must reload every array's
     // address after each store (a store could change a vector's own pointer).
@@ -33,70 +46,60 @@ FIBERDEM_HOT_LOOP double kick_drift_range(Particles& p, ForceTorque& ft, double 
     Vec3* __restrict v = p.velocity.data();
     Vec3* __restrict omega = p.angular_velocity.data();
     Quat* __restrict q_of = p.orientation.data();
-    Vec3* __restrict force = ft.force.data();
-    Vec3* __restrict torque = ft.torque.data();
-    const std::uint8_t* __restrict fixed = p.fixed.data();
-    double vh2 = 0.0;
-    for (std::size_t i = begin; i < end; ++i) {
-        const Vec3 a = inv_mass[i] * force[i];
-        const Vec3 alpha = inv_inertia[i] * torque[i];
-        force[i] = torque[i] = Vec3::Zero();  // used: ready for the next evaluation
-        if (fixed[i]) {
-            v_half[i] = omega_half[i] = Vec3::Zero();
-            continue;
-        }
-        const Vec3 vh = v[i] + h * a;
-        const Vec3 wh = omega[i] + h * alpha;
-        v_half[i] = vh;
-        omega_half[i] = wh;
-        x[i] += dt * vh;
-        vh2 = std::max(vh2, vh.squaredNorm());
-        // Isotropic inertia: omega is constant during the drift, so the rotation is exact.
-        // |q|^2 = 1 + O(1e-16): one Newton step for 1/|q| renormalises to round-off without a
-        // square root or a division. It is applied to the old orientation, before the rotation
-        // (which keeps the norm to round-off), so that it runs beside the rotation's series
-        // rather than after the product: 12 % of the sphere update (docs/performance.md).
-        Quat q_old = q_of[i];
-        q_old.coeffs() *= 1.5 - 0.5 * q_old.squaredNorm();
-        q_of[i] = quat_from_rotation_vector(dt * wh) * q_old;
-        v[i] = vh + h * a;
-        omega[i] = wh + h * alpha;
-    }
-    return dt * dt * vh2;
-}
-
-FIBERDEM_HOT_LOOP VelocityVerlet::Motion kick_range(Particles& p, const ForceTorque& ft, double dt,
-                                                    const double* inv_mass,
-                                                    const double* inv_inertia, const Vec3* v_half,
-                                                    const Vec3* omega_half, std::size_t begin,
-                                                    std::size_t end) {
-    const double h = 0.5 * dt;
-    // Non-aliasing pointers and scalar sums, as in kick_drift_range.
-    Vec3* __restrict v = p.velocity.data();
-    Vec3* __restrict omega = p.angular_velocity.data();
-    const Vec3* __restrict force = ft.force.data();
-    const Vec3* __restrict torque = ft.torque.data();
+    auto* __restrict force = ft.force.data();
+    auto* __restrict torque = ft.torque.data();
     const double* __restrict mass = p.mass.data();
     const double* __restrict inertia = p.inertia.data();
     const std::uint8_t* __restrict fixed = p.fixed.data();
     double kinetic = 0.0;
     Vec3 momentum = Vec3::Zero();
+    double vh2 = 0.0;
     for (std::size_t i = begin; i < end; ++i) {
         if (fixed[i]) {
             v[i] = omega[i] = Vec3::Zero();
+            if constexpr (Drift) {
+                force[i] = torque[i] = Vec3::Zero();
+                v_half[i] = omega_half[i] = Vec3::Zero();
+            }
             continue;
         }
-        const Vec3 v_new = v_half[i] + (h * inv_mass[i]) * force[i];
-        const Vec3 omega_new = omega_half[i] + (h * inv_inertia[i]) * torque[i];
-        v[i] = v_new;
-        omega[i] = omega_new;
-        kinetic += 0.5 * (mass[i] * v_new.squaredNorm() + inertia[i] * omega_new.squaredNorm());
-        momentum += mass[i] * v_new;
+        Vec3 v_i = v[i], omega_i = omega[i];
+        if constexpr (Kick) {
+            v_i = v_half[i] + (h * inv_mass[i]) * force[i];
+            omega_i = omega_half[i] + (h * inv_inertia[i]) * torque[i];
+            kinetic += 0.5 * (mass[i] * v_i.squaredNorm() + inertia[i] * omega_i.squaredNorm());
+            momentum += mass[i] * v_i;
+        }
+        if constexpr (Drift) {
+            const Vec3 a = inv_mass[i] * force[i];
+            const Vec3 alpha = inv_inertia[i] * torque[i];
+            force[i] = torque[i] = Vec3::Zero();  // used: ready for the next evaluation
+            const Vec3 vh = v_i + h * a;
+            const Vec3 wh = omega_i + h * alpha;
+            v_half[i] = vh;
+            omega_half[i] = wh;
+            x[i] += dt * vh;
+            vh2 = std::max(vh2, vh.squaredNorm());
+            // Isotropic inertia: omega is constant during the drift, so the rotation is exact.
+            // |q|^2 = 1 + O(1e-16): one Newton step for 1/|q| renormalises to round-off
+            // without a square root or a division. It is applied to the old orientation,
+            // before the rotation (which keeps the norm to round-off), so that it runs beside
+            // the rotation's series rather than after the product: 12 % of the sphere update
+            // (docs/performance.md).
+            Quat q_old = q_of[i];
+            q_old.coeffs() *= 1.5 - 0.5 * q_old.squaredNorm();
+            q_of[i] = quat_from_rotation_vector(dt * wh) * q_old;
+            v_i = vh + h * a;  // the velocities predicted at the new time, for the dashpots
+            omega_i = wh + h * alpha;
+        }
+        v[i] = v_i;
+        omega[i] = omega_i;
     }
-    VelocityVerlet::Motion m;
-    m.kinetic = kinetic;
-    m.momentum = momentum;
-    return m;
+    UpdateRange out;
+    out.motion.kinetic = kinetic;
+    out.motion.momentum = momentum;
+    out.step2 = dt * dt * vh2;
+    return out;
 }
 
 }  // namespace
@@ -112,9 +115,10 @@ void VelocityVerlet::kick_drift(
     const std::function<void(std::size_t, std::size_t, double)>& after_block) {
     prepare_drift(p);
     parallel_blocks(p.size(), [&](std::size_t begin, std::size_t end) {
-        const double step2 = kick_drift_range(p, ft, dt, inv_mass_.data(), inv_inertia_.data(),
-                                              v_half_.data(), omega_half_.data(), begin, end);
-        after_block(begin, end, std::sqrt(step2));
+        const UpdateRange r =
+            update_range<false, true>(p, ft, dt, inv_mass_.data(), inv_inertia_.data(),
+                                      v_half_.data(), omega_half_.data(), begin, end);
+        after_block(begin, end, std::sqrt(r.step2));
     });
 }
 
@@ -126,8 +130,9 @@ VelocityVerlet::Motion VelocityVerlet::kick(Particles& p, const ForceTorque& ft,
 
 void VelocityVerlet::kick_team(Particles& p, const ForceTorque& ft, double dt, const Team& team) {
     motion_.compute(p.size(), team, [&](std::size_t begin, std::size_t end) {
-        return kick_range(p, ft, dt, inv_mass_.data(), inv_inertia_.data(), v_half_.data(),
-                          omega_half_.data(), begin, end);
+        return update_range<true, false>(p, ft, dt, inv_mass_.data(), inv_inertia_.data(),
+                                         v_half_.data(), omega_half_.data(), begin, end)
+            .motion;
     });
 }
 
@@ -135,12 +140,11 @@ void VelocityVerlet::kick_then_drift_team(
     Particles& p, ForceTorque& ft, double dt, const Team& team,
     const std::function<void(std::size_t, std::size_t, double)>& after_block) {
     motion_.compute(p.size(), team, [&](std::size_t begin, std::size_t end) {
-        const Motion m = kick_range(p, ft, dt, inv_mass_.data(), inv_inertia_.data(),
-                                    v_half_.data(), omega_half_.data(), begin, end);
-        const double step2 = kick_drift_range(p, ft, dt, inv_mass_.data(), inv_inertia_.data(),
-                                              v_half_.data(), omega_half_.data(), begin, end);
-        after_block(begin, end, std::sqrt(step2));
-        return m;
+        const UpdateRange r =
+            update_range<true, true>(p, ft, dt, inv_mass_.data(), inv_inertia_.data(),
+                                     v_half_.data(), omega_half_.data(), begin, end);
+        after_block(begin, end, std::sqrt(r.step2));
+        return r.motion;
     });
 }
 
