@@ -13,7 +13,10 @@ option(FIBERDEM_NATIVE "Optimise for this machine's CPU (-march=native); off kee
 
 # Warnings live in one interface target that every target links (STYLE.md §1).
 add_library(fiberdem_warnings INTERFACE)
-target_compile_options(fiberdem_warnings INTERFACE -Wall -Wextra -Wpedantic)
+# -Wno-psabi: GCC notes that 512-bit vectors (LanesOf<8>) pass by another convention with and
+# without AVX-512. The hot loops inline all of LanesOf, so no such call exists; the CTest
+# lanes_all_inlined checks it.
+target_compile_options(fiberdem_warnings INTERFACE -Wall -Wextra -Wpedantic -Wno-psabi)
 if(FIBERDEM_NATIVE)
   target_compile_options(fiberdem_warnings INTERFACE -march=native)
   target_compile_definitions(fiberdem_warnings INTERFACE FIBERDEM_NATIVE)
