@@ -4,8 +4,9 @@
 // kernel spills less); the dynamic loader picks the one this CPU runs, so the default build stays
 // portable and still uses FMA where it exists. A FIBERDEM_NATIVE build (-march=native) needs none.
 //
-// A loop whose best form differs by CPU (the bonds: eight lanes with AVX-512, four elsewhere)
-// compiles its AVX-512 form with FIBERDEM_AVX512_LOOP and picks it when cpu_runs_avx512().
+// A loop whose best form differs by CPU (the bond, contact and wall loops: eight lanes with
+// AVX-512, four elsewhere) runs through in_fastest_lanes (lib/simd/lanes.hpp), which compiles
+// its AVX-512 form with FIBERDEM_AVX512_LOOP and picks it when cpu_runs_avx512().
 
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(FIBERDEM_NATIVE)
 #define FIBERDEM_DISPATCH 1

@@ -23,7 +23,7 @@
 namespace fiberdem {
 
 /// Rest state of a bond, fixed at creation (body frames of the two spheres). S is double, or
-/// Lanes (lib/simd/lanes.hpp) for four bonds at once.
+/// LanesOf<W> (lib/simd/lanes.hpp) for W bonds at once.
 template <class S>
 struct BondRestOf {
     Eigen::Matrix<S, 3, 1> a_i;   ///< unit attachment direction in i's body frame (towards j at
@@ -66,7 +66,7 @@ struct BondResultOf {
 };
 using BondResult = BondResultOf<double>;
 
-/// Evaluates one bond (S = double) or four (S = Lanes; the caller checks breakage from
+/// Evaluates one bond (S = double) or W (S = LanesOf<W>; the caller checks breakage from
 /// `length`). No loops, indices, allocation, I/O or exceptions. Bending and Damping are chosen
 /// once at assembly (bending = off is the seed's plain two-force model); Observe adds the
 /// output-only quantities (strain, shear force, moments), which the time loop skips. Always

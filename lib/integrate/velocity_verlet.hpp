@@ -40,10 +40,9 @@ class VelocityVerlet {
     void prepare_kick(const Particles& p) { motion_.prepare(p.size()); }
     void kick_team(Particles& p, const ForceTorque& ft, double dt, const Team& team);
     Motion kick_total() const { return motion_.total(); }
-    /// kick_team, then on each of the thread's blocks at once the next step's kick_drift and
-    /// after_block(begin, end, moved): one pass over the spheres for the two, while each block is
-    /// in cache (Simulation::step with then_step). prepare_kick and prepare_drift on one thread
-    /// first. The same bits as kick, then kick_drift.
+    /// kick_team, then the next step's kick_drift, in one loop over each of the thread's blocks,
+    /// then after_block(begin, end, moved) (Simulation::step with then_step). prepare_kick and
+    /// prepare_drift on one thread first. The same bits as kick, then kick_drift.
     void prepare_drift(const Particles& p);
     void kick_then_drift_team(
         Particles& p, ForceTorque& ft, double dt, const Team& team,

@@ -83,9 +83,6 @@ struct LanesOf {
     }
 };
 
-/// Four lanes: one AVX instruction per operation.
-using Lanes = LanesOf<4>;
-
 }  // namespace fiberdem
 
 namespace Eigen {
@@ -120,16 +117,16 @@ template <class L, class Get, int... K>
 
 /// W items' values as one: component c of lane k is x(k)[c]. Built from whole vectors, not
 /// lane by lane, which would make every lane a store and a reload.
-template <class L = Lanes, class Get>
+template <class L, class Get>
 [[gnu::always_inline]] inline L lanes(Get&& x) {
     return detail::lanes_of<L>(x, std::make_integer_sequence<int, L::width>{});
 }
-template <class L = Lanes, class Get>
+template <class L, class Get>
 [[gnu::always_inline]] inline Eigen::Matrix<L, 3, 1> lanes3(Get&& x) {
     return {lanes<L>([&](int k) { return x(k)[0]; }), lanes<L>([&](int k) { return x(k)[1]; }),
             lanes<L>([&](int k) { return x(k)[2]; })};
 }
-template <class L = Lanes, class Get>
+template <class L, class Get>
 [[gnu::always_inline]] inline Eigen::Quaternion<L> lanes_q(Get&& q) {
     return {lanes<L>([&](int k) { return q(k).w(); }), lanes<L>([&](int k) { return q(k).x(); }),
             lanes<L>([&](int k) { return q(k).y(); }), lanes<L>([&](int k) { return q(k).z(); })};
