@@ -1,4 +1,4 @@
-# The engine: pure physics, Eigen only (and the compiler's OpenMP for threads). Including VTK, gmsh or TOML here fails to build.
+# The engine: pure physics, Eigen only (and the system's threads). Including VTK, gmsh or TOML here fails to build.
 add_library(fiberdem_lib STATIC
   bond/bond_coefficients.cpp
   bond/cohesion_fiber_bond.cpp
@@ -23,8 +23,8 @@ add_library(fiberdem_lib STATIC
   simulation.cpp
 )
 target_include_directories(fiberdem_lib PUBLIC ${PROJECT_SOURCE_DIR})
-# OpenMP is the compiler's, not a library dependency: lib/parallel.hpp is its only user.
-find_package(OpenMP REQUIRED COMPONENTS CXX)
-target_link_libraries(fiberdem_lib PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX PRIVATE fiberdem_warnings)
+# Threads are the system's (std::thread), not a library dependency: lib/parallel.cpp runs them.
+find_package(Threads REQUIRED)
+target_link_libraries(fiberdem_lib PUBLIC Eigen3::Eigen Threads::Threads PRIVATE fiberdem_warnings)
 # sqrt need not set errno: lets the compiler vectorise it (lib/simd/lanes.hpp).
 target_compile_options(fiberdem_lib PRIVATE -fno-math-errno)

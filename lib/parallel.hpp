@@ -1,10 +1,15 @@
 #pragma once
-// Threads for the time loop (OpenMP). Every parallel loop runs over blocks of a fixed size that
-// does not depend on the thread count, and every reduction adds the blocks' partial results in
-// block order afterwards: a run gives bitwise the same trajectory and energies on any number of
-// threads (docs/performance.md).
+// Threads for the time loop: a team of threads of its own (lib/parallel.cpp), started once, that
+// waits for work spinning and meets at barriers through one counter per thread. Every parallel
+// loop runs over blocks of a fixed size that does not depend on the thread count, and every
+// reduction adds the blocks' partial results in block order afterwards: a run gives bitwise the
+// same trajectory and energies on any number of threads (docs/performance.md).
 
+#include <atomic>
 #include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -14,20 +19,17 @@ namespace fiberdem {
 /// (~10 us) dwarfs the scheduling, small enough that 4,000 spheres still make 8 blocks.
 inline constexpr std::size_t parallel_block = 512;
 
-/// Sets the number of threads of the time loop (>= 1).
+/// Sets the number of threads of the time loop (>= 1). Not from inside a team.
 void set_thread_count(int threads);
 /// Threads the time loop uses.
 int thread_count();
 /// Cores the process may run on (the default thread count).
 int available_cores();
 
-/// Starting the threads for a loop costs about 3 us here (a barrier 1.4 us): loops that take
-/// less than some tens of microseconds run on one thread. grain: the fewest items worth it.
+/// Starting the threads for a loop costs about 0.5 us here and a barrier 0.3 us (OpenMP's took
+/// 3 and 1.4 us): loops of less than some microseconds of work run on one thread. grain: the
+/// fewest items worth it.
 inline constexpr std::size_t default_grain = 2 * parallel_block;
-
-/// Index of the calling thread in its team (0 outside a parallel region), and the team's size.
-int thread_index();
-int team_size();
 
 /// Blocks of parallel_block items in [0, n).
 inline std::size_t block_count(std::size_t n) { return (n + parallel_block - 1) / parallel_block; }
@@ -53,14 +55,21 @@ inline std::pair<std::size_t, std::size_t> team_range(std::size_t n, std::size_t
     return {at(first), at(last)};
 }
 
+/// The barrier counters of a team's threads, each on its own cache line.
+struct alignas(64) BarrierCount {
+    std::atomic<std::uint64_t> passed{0};  ///< barriers this thread has reached
+};
+
 /// One thread of a team that runs a whole evaluation at once (ForceTerm::team_term,
 /// Simulation::step): code that takes a Team runs on every thread of the team, each thread on
-/// its own spheres. Team{} is a team of one: the same code on one thread, no region.
+/// its own spheres. Team{} is a team of one: the same code on one thread, no other thread.
 struct Team {
     std::size_t index = 0;  ///< this thread: 0 ... size - 1
     std::size_t size = 1;
     /// When set (profiling): barrier() adds the seconds this thread waits in it here.
     double* waited = nullptr;
+    /// The team's counters (size of them), for barrier().
+    BarrierCount* counts = nullptr;
 
     /// This thread's items of [0, n): team_range.
     std::pair<std::size_t, std::size_t> range(std::size_t n) const {
@@ -75,9 +84,17 @@ struct Team {
             body(begin, begin + parallel_block < n ? begin + parallel_block : n);
         }
     }
-    /// Waits until every thread of the team has come here (nothing for a team of one).
+    /// Waits until every thread of the team has come here (nothing for a team of one). Every
+    /// thread of a team passes the same number of barriers.
     void barrier() const;
 };
+
+namespace detail {
+/// Runs job(context, team) on `size` threads, the calling thread as thread 0, and returns when
+/// all are done; an exception of thread 0's job is rethrown then. size: 1 or thread_count().
+/// Called from inside a team, it runs job on the calling thread as a team of one.
+void run_on_team(std::size_t size, void (*job)(void*, const Team&), void* context);
+}  // namespace detail
 
 /// The size of the team run_team(n, ..., grain) runs: thread_count(), or 1 when n < grain.
 inline std::size_t team_size_for(std::size_t n, std::size_t grain = default_grain) {
@@ -88,12 +105,15 @@ inline std::size_t team_size_for(std::size_t n, std::size_t grain = default_grai
 /// body(Team{}) on the calling thread when that is one.
 template <class Body>
 void run_team(std::size_t n, Body&& body, std::size_t grain = default_grain) {
-    if (team_size_for(n, grain) == 1) {
+    const std::size_t size = team_size_for(n, grain);
+    if (size == 1) {
         body(Team{});
         return;
     }
-#pragma omp parallel
-    body(Team{static_cast<std::size_t>(thread_index()), static_cast<std::size_t>(team_size())});
+    using B = std::remove_reference_t<Body>;
+    detail::run_on_team(
+        size, [](void* b, const Team& team) { (*static_cast<B*>(b))(team); },
+        const_cast<void*>(static_cast<const void*>(std::addressof(body))));
 }
 
 /// Partial results of type T (T() is zero, T += T adds), one per block of [0, n), that the

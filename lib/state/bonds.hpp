@@ -4,6 +4,8 @@
 // point into one small table (a fiber of one material has a single entry), which keeps the hot
 // loop's working set to the rest state and the sphere indices.
 
+#include <atomic>
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -25,8 +27,7 @@ struct Bonds {
     /// Breaks bond b for good. Safe from several threads at once (bonds break seldom).
     void mark_broken(std::size_t b) {
         intact[b] = 0;
-#pragma omp atomic
-        ++broken;
+        std::atomic_ref<std::size_t>(broken).fetch_add(1, std::memory_order_relaxed);
     }
 
     std::size_t size() const { return i.size(); }
