@@ -267,6 +267,14 @@ std::vector<std::unique_ptr<ForceTerm>> assemble_terms(const Scene& scene, Model
     const double v_impact =
         std::max(v0 + std::sqrt(2.0 * scene.simulation.gravity.norm() * extent) + v_wall, 1e-3);
 
+    if (!model.walls.empty())
+        terms.push_back(
+            std::make_unique<PlaneWallTerm>(model.walls, model.contact_materials, v_impact));
+    if (!model.mesh_walls.empty())
+        terms.push_back(std::make_unique<MeshWallTerm>(mesh_walls(scene, model),
+                                                       model.contact_materials, v_impact));
+    // The sphere contacts last: their forces on other threads' spheres come after the team's
+    // barrier, and a thread kicks its other spheres while it waits there (Simulation::step).
     if (const auto why = sphere_contacts_needed(scene, model)) {
         double r_max = 0.0;
         for (const double r : model.particles.radius) r_max = std::max(r_max, r);
@@ -280,12 +288,6 @@ std::vector<std::unique_ptr<ForceTerm>> assemble_terms(const Scene& scene, Model
             "sphere-sphere contacts not built: no two unbonded spheres can meet (one straight "
             "fiber moving rigidly, no walls; or [contacts] sphere_sphere = off)");
     }
-    if (!model.walls.empty())
-        terms.push_back(
-            std::make_unique<PlaneWallTerm>(model.walls, model.contact_materials, v_impact));
-    if (!model.mesh_walls.empty())
-        terms.push_back(std::make_unique<MeshWallTerm>(mesh_walls(scene, model),
-                                                       model.contact_materials, v_impact));
     return terms;
 }
 

@@ -168,12 +168,16 @@ int available_cores() {
     return n > 0 ? static_cast<int>(n) : 1;
 }
 
-void Team::barrier() const {
+void Team::arrive() const {
+    if (size == 1) return;
+    std::atomic<std::uint64_t>& mine = counts[index].passed;
+    mine.store(mine.load(std::memory_order_relaxed) + 1, std::memory_order_release);
+}
+
+void Team::wait() const {
     if (size == 1) return;
     const auto from = waited != nullptr ? Clock::now() : Clock::time_point{};
-    std::atomic<std::uint64_t>& mine = counts[index].passed;
-    const std::uint64_t k = mine.load(std::memory_order_relaxed) + 1;
-    mine.store(k, std::memory_order_release);
+    const std::uint64_t k = counts[index].passed.load(std::memory_order_relaxed);
     for (std::size_t t = 0; t < size; ++t) {
         if (t == index) continue;
         wait_until([&] { return counts[t].passed.load(std::memory_order_acquire) >= k; });

@@ -55,6 +55,15 @@ inline std::pair<std::size_t, std::size_t> team_range(std::size_t n, std::size_t
     return {at(first), at(last)};
 }
 
+/// Which of a thread's blocks a loop takes: all (no flags), or those whose flag (one per block
+/// of parallel_block items) equals `value`. A thread may so take some of its blocks before a
+/// barrier and the rest after it (Simulation::step).
+struct BlockFilter {
+    const std::uint8_t* flags = nullptr;
+    std::uint8_t value = 0;
+    bool takes(std::size_t block) const { return flags == nullptr || flags[block] == value; }
+};
+
 /// The barrier counters of a team's threads, each on its own cache line.
 struct alignas(64) BarrierCount {
     std::atomic<std::uint64_t> passed{0};  ///< barriers this thread has reached
@@ -75,18 +84,28 @@ struct Team {
     std::pair<std::size_t, std::size_t> range(std::size_t n) const {
         return team_range(n, index, size);
     }
-    /// Runs body(begin, end) over this thread's blocks of parallel_block items of [0, n).
+    /// Runs body(begin, end) over this thread's blocks of parallel_block items of [0, n) (those
+    /// the filter takes).
     template <class Body>
-    void for_blocks(std::size_t n, Body&& body) const {
+    void for_blocks(std::size_t n, Body&& body, BlockFilter filter = {}) const {
         const auto [first, last] = team_blocks(block_count(n), index, size);
         for (std::size_t k = first; k < last; ++k) {
+            if (!filter.takes(k)) continue;
             const std::size_t begin = k * parallel_block;
             body(begin, begin + parallel_block < n ? begin + parallel_block : n);
         }
     }
     /// Waits until every thread of the team has come here (nothing for a team of one). Every
     /// thread of a team passes the same number of barriers.
-    void barrier() const;
+    void barrier() const {
+        arrive();
+        wait();
+    }
+    /// A barrier in two halves, with work between them that no other thread waits for: arrive
+    /// says this thread has done what the others need from it; wait returns once every other
+    /// thread has arrived as often.
+    void arrive() const;
+    void wait() const;
 };
 
 namespace detail {
@@ -128,12 +147,16 @@ class BlockSums {
     void reset(std::size_t n) { partial_.assign(block_count(n), T()); }
     /// Block b's partial, for a thread whose range holds block b.
     T& operator[](std::size_t b) { return partial_[b]; }
-    /// On every thread of the team: partial of block b = body(begin, end) of its own blocks.
+    /// On every thread of the team: partial of block b = body(begin, end) of its own blocks
+    /// (those the filter takes).
     template <class Body>
-    void compute(std::size_t n, const Team& team, Body&& body) {
-        team.for_blocks(n, [&](std::size_t begin, std::size_t end) {
-            partial_[begin / parallel_block] = body(begin, end);
-        });
+    void compute(std::size_t n, const Team& team, Body&& body, BlockFilter filter = {}) {
+        team.for_blocks(
+            n,
+            [&](std::size_t begin, std::size_t end) {
+                partial_[begin / parallel_block] = body(begin, end);
+            },
+            filter);
     }
     /// After the team has finished (one thread).
     T total() const {

@@ -1,5 +1,6 @@
 #include "lib/simulation.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <functional>
@@ -26,7 +27,6 @@ Simulation::Simulation(Particles& p, std::vector<std::unique_ptr<ForceTerm>> ter
     for (const auto& term : terms_)
         if (TeamForceTerm* t = term->team_term()) team_terms_.push_back(t);
     if (team_terms_.size() != terms_.size()) team_terms_.clear();
-    kick_waits_ = kick_needs_barrier(team_terms_);
     for (const auto& term : terms_)
         if (term->watches_drift()) drift_watchers_.push_back(term.get());
     // No time passes in the initial evaluation: contact histories must not advance.
@@ -122,21 +122,56 @@ TermEnergy Simulation::evaluate_forces_and_kick(VelocityVerlet::Motion& motion, 
     std::vector<double>& waits = profile_.thread_wait_seconds;
     if (profiling_ && waits.size() < static_cast<std::size_t>(thread_count()))
         waits.resize(static_cast<std::size_t>(thread_count()), 0.0);
+    // A term that adds forces after the team's barrier (the contacts' terms for later threads'
+    // spheres) does so at once, unless it is the last: then each thread kicks the blocks that
+    // no other thread reads, and that get no more forces, while it would wait at the barrier
+    // for the others (TeamForceTerm::hold_blocks), and the rest after it.
+    const auto two_stage = [](const TeamForceTerm* t) {
+        return t->reads() == TeamForceTerm::Reads::any_sphere_then_barrier;
+    };
+    const bool last_two_stage = k_end > 0 && two_stage(team_terms_[k_end - 1]);
+    const std::size_t team_size = team_size_for(n);
+    bool wait = false;
+    if (team_size > 1) {
+        held_.assign(block_count(n), 0);
+        for (const TeamForceTerm* term : team_terms_) term->hold_blocks(team_size, held_);
+        wait = last_two_stage || std::find(held_.begin(), held_.end(), 1) != held_.end();
+    }
     run_team(n, [&](const Team& shared) {
         Team team = shared;
         if (profiling_ && team.size > 1) team.waited = &waits[team.index];
+        const auto kick = [&](BlockFilter filter) {
+            if (drift_next)
+                integrator_.kick_then_drift_team(p_, ft_, dt_, team, watch, filter);
+            else
+                integrator_.kick_team(p_, ft_, dt_, team, filter);
+        };
         for (std::size_t k = 0; k < k_end; ++k) {
-            team_terms_[k]->compute_team(p_, ft_, ctx, team);
+            TeamForceTerm* term = team_terms_[k];
+            term->compute_team(p_, ft_, ctx, team);
+            if (team.size > 1 && two_stage(term) && k + 1 < k_end) {
+                team.barrier();
+                term->after_barrier(p_, ft_, ctx, team);
+            }
             if (team.index == 0) lap(term_seconds[k]);
         }
-        // Every term writes only this thread's spheres (or between barriers of its own): their
-        // forces are complete once this thread's terms are done. Wait only if a term may still
-        // be reading this thread's velocities (kick_needs_barrier).
-        if (kick_waits_) team.barrier();
-        if (drift_next)
-            integrator_.kick_then_drift_team(p_, ft_, dt_, team, watch);
-        else
-            integrator_.kick_team(p_, ft_, dt_, team);
+        if (team.size == 1) {
+            kick(BlockFilter{});
+        } else {
+            // Every term writes only this thread's spheres: their forces are complete once
+            // this thread's terms are done, except in the held blocks. The others need nothing
+            // more from this thread before the barrier: it arrives first, so that its kicks do
+            // not keep them waiting.
+            if (wait) team.arrive();
+            kick(BlockFilter{held_.data(), 0});
+            if (team.index == 0) lap(profile_.integration_seconds);
+            if (wait) team.wait();
+            if (last_two_stage) {
+                team_terms_[k_end - 1]->after_barrier(p_, ft_, ctx, team);
+                if (team.index == 0) lap(term_seconds[k_end - 1]);
+            }
+            kick(BlockFilter{held_.data(), 1});
+        }
         // Profiling: the wait for the last thread to finish counts as the team's too.
         if (team.waited != nullptr) team.barrier();
         if (team.index == 0) lap(profile_.integration_seconds);

@@ -86,7 +86,7 @@ class Simulation {
     Particles& p_;
     std::vector<std::unique_ptr<ForceTerm>> terms_;
     std::vector<TeamForceTerm*> team_terms_;  // all of terms_, or empty
-    bool kick_waits_ = true;                  // kick_needs_barrier(team_terms_)
+    std::vector<std::uint8_t> held_;          // per block: kicked after the barrier
     std::vector<ForceTerm*> drift_watchers_;  // the terms of terms_ that watch the drift
     bool drifted_ = false;  // the next step's kick_drift has run (step with then_step)
     double dt_;

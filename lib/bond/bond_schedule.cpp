@@ -36,4 +36,22 @@ BondSchedule BondSchedule::of(const Bonds& bonds, std::size_t spheres, std::size
     return s;
 }
 
+std::vector<std::uint8_t> BondSchedule::read_by_others(const Bonds& bonds) const {
+    std::vector<std::uint8_t> held(block_count(spheres), 0);
+    for (std::size_t t = 0; t < runs.size(); ++t) {
+        const auto [first, last] = team_range(spheres, t, team);
+        const auto mark = [&](std::int32_t sphere) {
+            const auto k = static_cast<std::size_t>(sphere);
+            if (k < first || k >= last) held[k / parallel_block] = 1;
+        };
+        for (const auto& [g_begin, g_end] : runs[t])
+            for (std::size_t b = g_begin * group;
+                 b < std::min<std::size_t>(g_end * group, bonds.size()); ++b) {
+                mark(bonds.i[b]);
+                mark(bonds.j[b]);
+            }
+    }
+    return held;
+}
+
 }  // namespace fiberdem

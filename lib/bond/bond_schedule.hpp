@@ -29,6 +29,9 @@ struct BondSchedule {
 
     /// O(bonds + team).
     static BondSchedule of(const Bonds& bonds, std::size_t spheres, std::size_t team);
+    /// Per block of parallel_block spheres: 1 when a thread's runs hold a bond with a sphere of
+    /// the block that is not in the thread's range (the thread reads that sphere). O(bonds).
+    std::vector<std::uint8_t> read_by_others(const Bonds& bonds) const;
 };
 
 }  // namespace fiberdem

@@ -148,9 +148,20 @@ class CohesionFiberBondTerm final : public TeamForceTerm {
 
     void prepare(const Particles& p, const StepContext&) override {
         const std::size_t team = team_size_for(p.size());
-        if (schedule_.spheres != p.size() || schedule_.team != team)
+        if (schedule_.spheres != p.size() || schedule_.team != team) {
             schedule_ = BondSchedule::of(bonds_, p.size(), team);
+            held_ = schedule_.read_by_others(bonds_);
+        }
         partials_.prepare(p.size(), team);
+    }
+    /// The blocks of the spheres that a thread's bond groups read in another thread's range:
+    /// for fibers in sphere order, the blocks on either side of each range boundary.
+    void hold_blocks(std::size_t team, std::vector<std::uint8_t>& held) const override {
+        if (team != schedule_.team || held.size() != held_.size()) {
+            std::fill(held.begin(), held.end(), 1);
+            return;
+        }
+        for (std::size_t b = 0; b < held.size(); ++b) held[b] |= held_[b];
     }
     void compute_team(const Particles& p, ForceTorque& ft, const StepContext&,
                       const Team& team) override {
@@ -168,6 +179,7 @@ class CohesionFiberBondTerm final : public TeamForceTerm {
   private:
     Bonds& bonds_;
     BondSchedule schedule_;
+    std::vector<std::uint8_t> held_;  // schedule_.read_by_others
     BondPartials partials_;
 };
 

@@ -292,6 +292,38 @@ void SphereContactTerm::prepare(const Particles& p, const StepContext&) {
     // Every block is written by the thread whose range holds it (ranges are whole blocks).
     partial_.resize((p.size() + rows_per_block - 1) / rows_per_block);
     deferred_.resize(static_cast<std::size_t>(std::max(1, thread_count())));
+    const std::size_t team = team_size_for(p.size());
+    if (held_team_ != team || held_build_ != list_.builds()) {
+        held_ = partners_of_earlier_ranges(p.size(), team);
+        held_team_ = team;
+        held_build_ = list_.builds();
+    }
+}
+
+std::vector<std::uint8_t> SphereContactTerm::partners_of_earlier_ranges(std::size_t n,
+                                                                        std::size_t team) const {
+    // Partners j > i: a thread's rows reach only into later ranges.
+    std::vector<std::uint8_t> held(block_count(n), 0);
+    const std::vector<std::int32_t>& row_start = list_.row_start();
+    const std::vector<std::int32_t>& partner = list_.partner();
+    if (row_start.size() != n + 1) return std::vector<std::uint8_t>(block_count(n), 1);
+    for (std::size_t t = 0; t + 1 < team; ++t) {
+        const auto [first, last] = team_range(n, t, team);
+        for (auto k = static_cast<std::size_t>(row_start[first]);
+             k < static_cast<std::size_t>(row_start[last]); ++k) {
+            const auto j = static_cast<std::size_t>(partner[k]);
+            if (j >= last) held[j / parallel_block] = 1;
+        }
+    }
+    return held;
+}
+
+void SphereContactTerm::hold_blocks(std::size_t team, std::vector<std::uint8_t>& held) const {
+    if (team != held_team_ || held.size() != held_.size()) {
+        std::fill(held.begin(), held.end(), 1);
+        return;
+    }
+    for (std::size_t b = 0; b < held.size(); ++b) held[b] |= held_[b];
 }
 
 void SphereContactTerm::compute_team(const Particles& p, ForceTorque& ft, const StepContext& ctx,
@@ -312,8 +344,11 @@ void SphereContactTerm::compute_team(const Particles& p, ForceTorque& ft, const 
         partial_[b] = contact_rows(p, ft, rows, ctx.dt, begin,
                                    std::min(last, begin + rows_per_block), last, out);
     }
-    if (team.size == 1) return;
-    team.barrier();
+}
+
+void SphereContactTerm::after_barrier(const Particles& p, ForceTorque& ft, const StepContext&,
+                                      const Team& team) {
+    const auto [first, last] = team.range(p.size());
     // The terms left for this range, in descending i: the latest range first.
     for (std::size_t u = team.index; u-- > 0;)
         for (const Deferred& d : deferred_[u]) {

@@ -41,6 +41,12 @@ class SphereContactTerm final : public TeamForceTerm {
                       const Team& team) override;
     TermEnergy finish() override;
     Reads reads() const override { return Reads::any_sphere_then_barrier; }
+    /// The forces the rows of earlier ranges left for this thread's spheres.
+    void after_barrier(const Particles& p, ForceTorque& ft, const StepContext& ctx,
+                       const Team& team) override;
+    /// The blocks holding a partner of a row in an earlier range: that thread reads the sphere,
+    /// and its force comes after the barrier.
+    void hold_blocks(std::size_t team, std::vector<std::uint8_t>& held) const override;
     /// The stale check, block by block right after the drift (while the positions are in cache).
     bool watches_drift() const override { return true; }
     void before_drift(const Particles& p) override;
@@ -84,6 +90,9 @@ class SphereContactTerm final : public TeamForceTerm {
     void timed_rebuild(const Particles& p);
     /// True when bonds broke since the last build.
     bool bonds_changed() const;
+    /// Per block of parallel_block spheres: 1 when it holds a partner of a row in an earlier
+    /// range of a team of `team` threads.
+    std::vector<std::uint8_t> partners_of_earlier_ranges(std::size_t n, std::size_t team) const;
 
     std::vector<ContactMaterial> materials_;
     HertzMindlinPairTable pairs_;
@@ -104,6 +113,9 @@ class SphereContactTerm final : public TeamForceTerm {
     std::vector<double> reach_;
     double allowed_ = 0.0;  ///< sqrt(list_.allowed2()) [m]
     bool drift_watched_ = false;
+    std::vector<std::uint8_t> held_;  ///< partners_of_earlier_ranges of the current list
+    std::size_t held_team_ = 0;       ///< the team size held_ was made for
+    std::size_t held_build_ = 0;      ///< the list build it was made from
     std::size_t contacts_ = 0;
     double max_overlap_ = 0.0;
 };

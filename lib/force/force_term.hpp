@@ -3,7 +3,9 @@
 // holds the list of terms that a scene needs (DESIGN.md §1); a term the scene does not need is
 // never built.
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -92,14 +94,21 @@ class ForceTerm {
 /// The same additions happen in the same order either way: the bits do not change.
 ///
 /// The rule of the team: compute_team writes the forces of its own thread's spheres only
-/// (Team::range), except between two barriers of its own; it may read any sphere's state
-/// (nothing moves a sphere during the evaluation). The terms therefore follow one another with
-/// no barrier between them.
+/// (Team::range); it may read any sphere's state. A term that reads any_sphere_then_barrier
+/// adds the rest of its forces in after_barrier, which runs after a barrier of the team (each
+/// thread again its own spheres only). The terms therefore follow one another with no barrier
+/// between them. A thread may kick (move) a block of its spheres as soon as its own terms are
+/// done, unless the block is one that hold_blocks marks: those wait for the barrier.
 class TeamForceTerm : public ForceTerm {
   public:
     TermEnergy compute(const Particles& p, ForceTorque& ft, const StepContext& ctx) final {
         prepare(p, ctx);
-        run_team(p.size(), [&](const Team& team) { compute_team(p, ft, ctx, team); });
+        run_team(p.size(), [&](const Team& team) {
+            compute_team(p, ft, ctx, team);
+            if (reads() != Reads::any_sphere_then_barrier || team.size == 1) return;
+            team.barrier();
+            after_barrier(p, ft, ctx, team);
+        });
         return finish();
     }
     TeamForceTerm* team_term() final { return this; }
@@ -112,25 +121,23 @@ class TeamForceTerm : public ForceTerm {
     /// One thread, after the team: sums the threads' partial results.
     virtual TermEnergy finish() = 0;
 
-    /// Which spheres compute_team reads. Simulation::step lets a thread start its kick (which
-    /// changes its own spheres' velocities) without waiting for the others when no term after
-    /// the last barrier reads another thread's spheres (kick_needs_barrier).
+    /// Which spheres compute_team reads.
     enum class Reads {
         own_spheres,              ///< only the thread's own (gravity, drag, plane walls)
-        any_sphere,               ///< any sphere, up to its end (bonds)
-        any_sphere_then_barrier,  ///< any sphere, then own ones only behind a barrier (contacts)
+        any_sphere,               ///< any sphere (bonds)
+        any_sphere_then_barrier,  ///< any sphere, then after_barrier (contacts)
     };
     virtual Reads reads() const { return Reads::any_sphere; }
-};
-
-/// Whether the kick after these terms (in this order) must wait for every thread of the team:
-/// when a term reads other threads' spheres after the last barrier.
-inline bool kick_needs_barrier(const std::vector<TeamForceTerm*>& terms) {
-    for (auto t = terms.rbegin(); t != terms.rend(); ++t) {
-        const TeamForceTerm::Reads r = (*t)->reads();
-        if (r != TeamForceTerm::Reads::own_spheres) return r == TeamForceTerm::Reads::any_sphere;
+    /// Every thread of the team, after a barrier that follows compute_team (any_sphere_then_barrier
+    /// only; not for a team of one).
+    virtual void after_barrier(const Particles&, ForceTorque&, const StepContext&, const Team&) {}
+    /// After prepare, for a team of `team` threads: sets held[b] = 1 for every block b of
+    /// parallel_block spheres that holds a sphere another thread reads in this evaluation, or
+    /// one that gets forces in after_barrier. Such a block is kicked only after the barrier.
+    /// By default none for a term of own_spheres, every block otherwise.
+    virtual void hold_blocks(std::size_t /*team*/, std::vector<std::uint8_t>& held) const {
+        if (reads() != Reads::own_spheres) std::fill(held.begin(), held.end(), 1);
     }
-    return false;
-}
+};
 
 }  // namespace fiberdem

@@ -128,24 +128,31 @@ VelocityVerlet::Motion VelocityVerlet::kick(Particles& p, const ForceTorque& ft,
     return kick_total();
 }
 
-void VelocityVerlet::kick_team(Particles& p, const ForceTorque& ft, double dt, const Team& team) {
-    motion_.compute(p.size(), team, [&](std::size_t begin, std::size_t end) {
-        return update_range<true, false>(p, ft, dt, inv_mass_.data(), inv_inertia_.data(),
-                                         v_half_.data(), omega_half_.data(), begin, end)
-            .motion;
-    });
+void VelocityVerlet::kick_team(Particles& p, const ForceTorque& ft, double dt, const Team& team,
+                               BlockFilter filter) {
+    motion_.compute(
+        p.size(), team,
+        [&](std::size_t begin, std::size_t end) {
+            return update_range<true, false>(p, ft, dt, inv_mass_.data(), inv_inertia_.data(),
+                                             v_half_.data(), omega_half_.data(), begin, end)
+                .motion;
+        },
+        filter);
 }
 
 void VelocityVerlet::kick_then_drift_team(
     Particles& p, ForceTorque& ft, double dt, const Team& team,
-    const std::function<void(std::size_t, std::size_t, double)>& after_block) {
-    motion_.compute(p.size(), team, [&](std::size_t begin, std::size_t end) {
-        const UpdateRange r =
-            update_range<true, true>(p, ft, dt, inv_mass_.data(), inv_inertia_.data(),
-                                     v_half_.data(), omega_half_.data(), begin, end);
-        after_block(begin, end, std::sqrt(r.step2));
-        return r.motion;
-    });
+    const std::function<void(std::size_t, std::size_t, double)>& after_block, BlockFilter filter) {
+    motion_.compute(
+        p.size(), team,
+        [&](std::size_t begin, std::size_t end) {
+            const UpdateRange r =
+                update_range<true, true>(p, ft, dt, inv_mass_.data(), inv_inertia_.data(),
+                                         v_half_.data(), omega_half_.data(), begin, end);
+            after_block(begin, end, std::sqrt(r.step2));
+            return r.motion;
+        },
+        filter);
 }
 
 double kinetic_energy(const Particles& p) {

@@ -38,7 +38,10 @@ class VelocityVerlet {
     /// prepare_kick on one thread, kick_team on every thread of the team (each kicks its own
     /// spheres, Team::for_blocks), kick_total on one thread. The same bits as kick.
     void prepare_kick(const Particles& p) { motion_.prepare(p.size()); }
-    void kick_team(Particles& p, const ForceTorque& ft, double dt, const Team& team);
+    /// filter: the thread's blocks to kick now (Simulation::step kicks some before a barrier,
+    /// the rest after it); every block must be kicked once.
+    void kick_team(Particles& p, const ForceTorque& ft, double dt, const Team& team,
+                   BlockFilter filter = {});
     Motion kick_total() const { return motion_.total(); }
     /// kick_team, then the next step's kick_drift, in one loop over each of the thread's blocks,
     /// then after_block(begin, end, moved) (Simulation::step with then_step). prepare_kick and
@@ -46,7 +49,8 @@ class VelocityVerlet {
     void prepare_drift(const Particles& p);
     void kick_then_drift_team(
         Particles& p, ForceTorque& ft, double dt, const Team& team,
-        const std::function<void(std::size_t, std::size_t, double)>& after_block);
+        const std::function<void(std::size_t, std::size_t, double)>& after_block,
+        BlockFilter filter = {});
 
   private:
     /// 1/m and 1/I, cached on first use: masses are constant during a run.

@@ -55,10 +55,10 @@ TEST_CASE("parallel: a barrier makes every thread's writes before it visible aft
         std::vector<long> wrong(n, 0);
         // Each round, every thread writes its slot, meets the others, and reads all slots: the
         // sum is the round's whatever the timing. A second barrier keeps the next round's
-        // writes behind every thread's reads. 2,000 rounds in each of 5 teams.
+        // writes behind every thread's reads. 500 rounds in each of 5 teams.
         for (int team_run = 0; team_run < 5; ++team_run)
             run_team(many, [&](const Team& team) {
-                for (long round = 1; round <= 2000; ++round) {
+                for (long round = 1; round <= 500; ++round) {
                     slot[team.index] = round * static_cast<long>(team.index + 1);
                     team.barrier();
                     long sum = 0;

@@ -57,22 +57,49 @@ struct Outcome {
     double total_energy = 0.0;
 };
 
+/// A term that reads any sphere and tells no more (TeamForceTerm's defaults).
+class NoTeamReads final : public TeamForceTerm {
+  public:
+    std::string name() const override { return "nothing"; }
+    std::string describe() const override { return "adds no force"; }
+    std::vector<TimeStepLimit> time_step_limits(const Particles&) const override { return {}; }
+    void prepare(const Particles&, const StepContext&) override {}
+    void compute_team(const Particles&, ForceTorque&, const StepContext&, const Team&) override {}
+    TermEnergy finish() override { return {}; }
+};
+
+/// Restores the thread count a test found.
+struct KeepThreadCount {
+    int before = thread_count();
+    ~KeepThreadCount() { set_thread_count(before); }
+};
+
 /// term_by_term: a term that is no TeamForceTerm joins, so the terms run one by one. fused:
 /// every step but the last runs the next one's drift in its team (Simulation::step(true)).
-Outcome run(int threads, bool term_by_term, bool fused = false) {
+/// contacts_last: the floor before the contacts (as fiberdem run orders them), so that a
+/// thread kicks the blocks no other thread reads before the contacts' barrier; otherwise the
+/// contacts' barrier comes before the floor.
+Outcome run(int threads, bool term_by_term, bool fused = false, bool contacts_last = true) {
     set_thread_count(threads);
     Pile pile;
     const ContactMaterial m{1e7, 0.3, 0.5, 0.5};
     std::vector<std::unique_ptr<ForceTerm>> terms;
     terms.push_back(make_bond_term(pile.bonds, true, true));
     terms.push_back(std::make_unique<GravityTerm>(Vec3(0.0, 0.0, -9.81)));
-    terms.push_back(std::make_unique<SphereContactTerm>(std::vector<ContactMaterial>{m},
-                                                        &pile.bonds, 0.2e-3, 1.0));
-    auto* contacts = static_cast<SphereContactTerm*>(terms.back().get());
-    terms.push_back(std::make_unique<PlaneWallTerm>(
+    auto contact_term = std::make_unique<SphereContactTerm>(std::vector<ContactMaterial>{m},
+                                                            &pile.bonds, 0.2e-3, 1.0);
+    auto* contacts = contact_term.get();
+    auto floor_term = std::make_unique<PlaneWallTerm>(
         std::vector<PlaneWall>{PlaneWall{Vec3::Zero(), Vec3(0.0, 0.0, 1.0), m}},
-        std::vector<ContactMaterial>{m}, 1.0));
-    auto* floor = static_cast<PlaneWallTerm*>(terms.back().get());
+        std::vector<ContactMaterial>{m}, 1.0);
+    auto* floor = floor_term.get();
+    if (contacts_last) {
+        terms.push_back(std::move(floor_term));
+        terms.push_back(std::move(contact_term));
+    } else {
+        terms.push_back(std::move(contact_term));
+        terms.push_back(std::move(floor_term));
+    }
     if (term_by_term) terms.push_back(std::make_unique<test::NoForceTerm>());
     Outcome o;
     Simulation sim(pile.p, std::move(terms), 1e-6, 0.0);
@@ -93,13 +120,17 @@ Outcome run(int threads, bool term_by_term, bool fused = false) {
 
 TEST_CASE("simulation: one thread team per step gives the bits of term-by-term evaluation",
           "[simulation][threads]") {
-    const int before = thread_count();
+    KeepThreadCount keep;
     std::vector<Outcome> runs;
     for (const int threads : {1, 2, 3}) runs.push_back(run(threads, false));
     runs.push_back(run(2, true));
     runs.push_back(run(1, false, true));
     runs.push_back(run(2, false, true));
-    set_thread_count(before);
+    // The contacts before the floor: other sums, the same on 1 and 2 threads.
+    const Outcome c1 = run(1, false, true, false), c2 = run(2, false, true, false);
+    CHECK(c2.p.position == c1.p.position);
+    CHECK(c2.p.velocity == c1.p.velocity);
+    CHECK(c2.total_energy == c1.total_energy);
     const Outcome& a = runs[0];
     std::cout << "[measured] 1,200 spheres, 400 steps: " << a.broken << " bonds broken, up to "
               << a.most_contacts << " contacts and " << a.most_wall_contacts << " floor contacts, "
@@ -123,23 +154,62 @@ TEST_CASE("simulation: one thread team per step gives the bits of term-by-term e
     }
 }
 
-TEST_CASE("simulation: a thread kicks without waiting only when no term still reads its spheres",
+TEST_CASE("simulation: a thread kicks before the barrier only blocks no other thread reads",
           "[simulation][threads]") {
-    // The kick changes the velocities of the thread's own spheres. A term after the last barrier
-    // that reads other threads' spheres (the bonds read both ends) may still be reading them.
-    Bonds bonds;
+    // 3 blocks of 512 spheres, on 2 threads: thread 0 has blocks 0 and 1, thread 1 block 2
+    // (team_blocks). Spheres 2 mm apart on a line, none touching, but for three pairs moved
+    // next to each other: 10 with 1100 (threads 0 and 1), 600 with 700 (both thread 0), 1030
+    // with 1200 (both thread 1).
+    const std::size_t n = 3 * parallel_block;
+    Particles p;
+    for (std::size_t k = 0; k < n; ++k)
+        p.add(Vec3(2e-3 * static_cast<double>(k), 0.0, 0.0), r, 1000.0, 0, 0);
+    for (const auto& [i, j] : {std::pair<int, int>{10, 1100}, {600, 700}, {1030, 1200}})
+        p.position[static_cast<std::size_t>(j)] =
+            p.position[static_cast<std::size_t>(i)] + Vec3(0.0, 0.0, 1.5 * r);
+    const StepContext ctx{0.0, 1e-6};
     const ContactMaterial m{1e7, 0.3, 0.5, 0.5};
-    auto bond_term = make_bond_term(bonds, true, true);
+    KeepThreadCount keep;
+    set_thread_count(2);
+    const auto held_by = [&](const TeamForceTerm& term) {
+        std::vector<std::uint8_t> held(3, 0);
+        term.hold_blocks(2, held);
+        return held;
+    };
+    using Held = std::vector<std::uint8_t>;
+
     GravityTerm gravity(Vec3(0.0, 0.0, -9.81));
-    ViscousDampingTerm drag(1.0);
-    SphereContactTerm contacts({m}, &bonds, 0.1e-3, 1.0);
-    PlaneWallTerm floor({PlaneWall{Vec3::Zero(), Vec3(0.0, 0.0, 1.0), m}}, {m}, 1.0);
+    gravity.prepare(p, ctx);
+    CHECK(held_by(gravity) == Held{0, 0, 0});
+
+    // The contacts: thread 0's row 10 reads sphere 1100 (block 2) and leaves its force for
+    // thread 1.
+    SphereContactTerm contacts({m}, nullptr, 0.1e-3, 1.0);
+    contacts.prepare(p, ctx);
+    REQUIRE(contacts.neighbor_list().pair_count() == 3);
+    CHECK(held_by(contacts) == Held{0, 0, 1});
+
+    // Bonds along one chain 0 - 1 - ... - (n - 1), in groups of 8: thread 0's group of bonds
+    // 1016 ... 1023 reads sphere 1024 (block 2), and thread 1 evaluates that group too, which
+    // reads spheres 1016 ... 1023 (block 1).
+    Bonds bonds;
+    for (std::size_t k = 0; k + 1 < n; ++k) {
+        bonds.i.push_back(static_cast<std::int32_t>(k));
+        bonds.j.push_back(static_cast<std::int32_t>(k + 1));
+        bonds.rest_of.push_back(0);
+        bonds.kind.push_back(0);
+        bonds.intact.push_back(1);
+    }
+    bonds.rests.resize(1);
+    bonds.kinds.resize(1);
+    auto bond_term = make_bond_term(bonds, true, true);
     TeamForceTerm* b = bond_term->team_term();
     REQUIRE(b != nullptr);
-    CHECK_FALSE(kick_needs_barrier({}));
-    CHECK_FALSE(kick_needs_barrier({&gravity, &drag, &floor}));
-    CHECK_FALSE(kick_needs_barrier({b, &gravity, &contacts, &floor}));  // the fiber pile
-    CHECK(kick_needs_barrier({b, &gravity}));
-    CHECK(kick_needs_barrier({&contacts, b, &floor}));
-    CHECK_FALSE(kick_needs_barrier({b, &contacts, &drag}));
+    b->prepare(p, ctx);
+    CHECK(held_by(*b) == Held{0, 1, 1});
+
+    // A term that reads any sphere and says nothing more holds every block.
+    NoTeamReads any;
+    any.prepare(p, ctx);
+    CHECK(held_by(any) == Held{1, 1, 1});
 }
