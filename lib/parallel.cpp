@@ -134,10 +134,12 @@ class TeamThreads {
     std::vector<std::thread> threads_;
 };
 
-/// The process's thread count and its threads (started at the first team).
+/// The process's thread count, its threads (started at the first team) and their division
+/// of the work.
 struct Threads {
     int count = 0;  // 0: not set yet (all cores)
     std::unique_ptr<TeamThreads> team;
+    TeamCut cut;
 };
 
 Threads& threads() {
@@ -154,6 +156,17 @@ void set_thread_count(int count) {
     t.team.reset();
     t.count = count;
 }
+
+void set_team_cut(std::size_t blocks, std::vector<std::size_t> first) {
+    TeamCut& cut = threads().cut;
+    if (first.empty()) blocks = 0;
+    if (cut.blocks == blocks && cut.first == first) return;
+    cut.blocks = blocks;
+    cut.first = std::move(first);
+    ++cut.version;
+}
+
+const TeamCut& team_cut() { return threads().cut; }
 
 int thread_count() {
     Threads& t = threads();

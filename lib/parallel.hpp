@@ -34,11 +34,26 @@ inline constexpr std::size_t default_grain = 2 * parallel_block;
 /// Blocks of parallel_block items in [0, n).
 inline std::size_t block_count(std::size_t n) { return (n + parallel_block - 1) / parallel_block; }
 
+/// The team's division of the loops over `blocks` blocks: thread t takes blocks
+/// [first[t], first[t + 1]) (first has team + 1 entries, first[0] = 0, first[team] = blocks).
+/// Simulation::step moves it between steps to balance the threads' work; the bits of a run do
+/// not depend on it (docs/performance.md). Empty: the even division. Not from inside a team.
+void set_team_cut(std::size_t blocks, std::vector<std::size_t> first);
+struct TeamCut {
+    std::size_t blocks = 0;
+    std::vector<std::size_t> first;
+    std::uint64_t version = 0;  ///< raised at every change
+};
+const TeamCut& team_cut();
+
 /// The blocks [first, last) of `blocks` that thread t of a team of `team` takes: contiguous,
-/// the first blocks % team threads one block more. Every loop of the step splits the spheres
-/// this way, so that a thread finds the spheres it works on in its own core's cache.
+/// by the team's cut when one is set for this many blocks and threads, otherwise the first
+/// blocks % team threads one block more. Every loop of the step splits the spheres this way, so
+/// that a thread finds the spheres it works on in its own core's cache.
 inline std::pair<std::size_t, std::size_t> team_blocks(std::size_t blocks, std::size_t t,
                                                        std::size_t team) {
+    if (const TeamCut& cut = team_cut(); cut.blocks == blocks && cut.first.size() == team + 1)
+        return {cut.first[t], cut.first[t + 1]};
     const std::size_t q = blocks / team, r = blocks % team;
     const std::size_t first = t * q + (t < r ? t : r);
     return {first, first + q + (t < r ? 1 : 0)};

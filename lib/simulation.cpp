@@ -137,9 +137,13 @@ TermEnergy Simulation::evaluate_forces_and_kick(VelocityVerlet::Motion& motion, 
         for (const TeamForceTerm* term : team_terms_) term->hold_blocks(team_size, held_);
         wait = last_two_stage || std::find(held_.begin(), held_.end(), 1) != held_.end();
     }
+    if (work_.size() < team_size) work_.resize(team_size);
     run_team(n, [&](const Team& shared) {
         Team team = shared;
-        if (profiling_ && team.size > 1) team.waited = &waits[team.index];
+        ThreadWork& work = work_[team.index];
+        const auto start = team.size > 1 ? Clock::now() : Clock::time_point{};
+        const double waited_before = work.waited;
+        if (team.size > 1) team.waited = &work.waited;
         const auto kick = [&](BlockFilter filter) {
             if (drift_next)
                 integrator_.kick_then_drift_team(p_, ft_, dt_, team, watch, filter);
@@ -172,10 +176,17 @@ TermEnergy Simulation::evaluate_forces_and_kick(VelocityVerlet::Motion& motion, 
             }
             kick(BlockFilter{held_.data(), 1});
         }
+        if (team.size > 1)
+            work.busy += seconds(start, Clock::now()) - (work.waited - waited_before);
         // Profiling: the wait for the last thread to finish counts as the team's too.
-        if (team.waited != nullptr) team.barrier();
+        if (profiling_ && team.size > 1) team.barrier();
         if (team.index == 0) lap(profile_.integration_seconds);
     });
+    if (team_size > 1) {
+        if (profiling_)
+            for (std::size_t t = 0; t < team_size; ++t) waits[t] = work_[t].waited;
+        if (++steps_since_balance_ == balance_interval) balance(n, team_size);
+    }
     TermEnergy sum;
     for (std::size_t k = 0; k < k_end; ++k) {
         sum += team_terms_[k]->finish();
@@ -184,6 +195,32 @@ TermEnergy Simulation::evaluate_forces_and_kick(VelocityVerlet::Motion& motion, 
     motion = integrator_.kick_total();
     lap(profile_.integration_seconds);
     return sum;
+}
+
+Simulation::~Simulation() { set_team_cut(0, {}); }
+
+void Simulation::balance(std::size_t n, std::size_t team) {
+    steps_since_balance_ = 0;
+    const std::size_t blocks = block_count(n);
+    if (cut_.size() != team + 1 || cut_.back() != blocks) {
+        cut_.assign(team + 1, 0);
+        for (std::size_t t = 0; t < team; ++t) cut_[t + 1] = team_blocks(blocks, t, team).second;
+    }
+    // A boundary moves by one block towards the thread with less work when the other's surplus
+    // is more than 1.5 of its blocks on average: moving a block of cost c lowers the larger of
+    // the two when the surplus exceeds c; the margin keeps the host's noise from moving it.
+    for (std::size_t t = 0; t + 1 < team; ++t) {
+        const double a = work_[t].busy, b = work_[t + 1].busy;
+        const auto blocks_of = [&](std::size_t u) {
+            return static_cast<double>(cut_[u + 1] - cut_[u]);
+        };
+        if (a - b > 1.5 * a / blocks_of(t) && cut_[t + 1] - cut_[t] > 1)
+            --cut_[t + 1];
+        else if (b - a > 1.5 * b / blocks_of(t + 1) && cut_[t + 2] - cut_[t + 1] > 1)
+            ++cut_[t + 1];
+    }
+    for (ThreadWork& w : work_) w.busy = 0.0;
+    set_team_cut(blocks, cut_);
 }
 
 void Simulation::step(bool then_step) {

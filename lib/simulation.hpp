@@ -36,6 +36,10 @@ class Simulation {
     /// round-off, never divergence.
     Simulation(Particles& p, std::vector<std::unique_ptr<ForceTerm>> terms, double dt,
                double energy_floor);
+    /// Gives the team's cut back (set_team_cut): it was this run's.
+    ~Simulation();
+    Simulation(const Simulation&) = delete;
+    Simulation& operator=(const Simulation&) = delete;
 
     /// Advances one step of dt. Afterwards divergence() tells whether the new state is bad.
     /// then_step: the caller's next call is step() again, with nothing reading or changing the
@@ -82,6 +86,20 @@ class Simulation {
     /// (their after_drift).
     std::function<void(std::size_t, std::size_t, double)> start_drift_watch();
     void check();
+    /// Every balance_interval steps of a team: moves the team's cut (set_team_cut) by the
+    /// threads' work since the last time.
+    void balance(std::size_t n, std::size_t team);
+
+    /// Per thread of the team: seconds of work in its teams since the last balance, and seconds
+    /// waited at barriers in all (its own cache line: every thread adds to its own each step).
+    struct alignas(64) ThreadWork {
+        double busy = 0.0;
+        double waited = 0.0;
+    };
+    static constexpr std::size_t balance_interval = 100;
+    std::vector<ThreadWork> work_;
+    std::vector<std::size_t> cut_;  // the team's cut: first block of each thread, and blocks
+    std::size_t steps_since_balance_ = 0;
 
     Particles& p_;
     std::vector<std::unique_ptr<ForceTerm>> terms_;

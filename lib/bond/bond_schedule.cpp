@@ -10,6 +10,7 @@ BondSchedule BondSchedule::of(const Bonds& bonds, std::size_t spheres, std::size
     BondSchedule s;
     s.spheres = spheres;
     s.team = std::max<std::size_t>(team, 1);
+    s.cut_version = team_cut().version;
     s.runs.resize(s.team);
     std::vector<std::size_t> range_end(s.team);
     for (std::size_t t = 0; t < s.team; ++t) range_end[t] = team_range(spheres, t, s.team).second;

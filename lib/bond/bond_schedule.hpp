@@ -21,8 +21,9 @@ struct BondSchedule {
     /// both the same bits.
     static constexpr std::size_t group = 8;
 
-    std::size_t spheres = 0;  ///< the sphere count the ranges were made for
-    std::size_t team = 0;     ///< the team size they were made for
+    std::size_t spheres = 0;        ///< the sphere count the ranges were made for
+    std::size_t team = 0;           ///< the team size they were made for
+    std::uint64_t cut_version = 0;  ///< and the team's cut (team_cut)
     /// Per thread: ascending, disjoint runs [first, last) of the groups that hold a bond with a
     /// sphere in the thread's range. Fibers stored in sphere order give one run per thread.
     std::vector<std::vector<std::pair<std::uint32_t, std::uint32_t>>> runs;

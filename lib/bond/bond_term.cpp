@@ -148,7 +148,8 @@ class CohesionFiberBondTerm final : public TeamForceTerm {
 
     void prepare(const Particles& p, const StepContext&) override {
         const std::size_t team = team_size_for(p.size());
-        if (schedule_.spheres != p.size() || schedule_.team != team) {
+        if (schedule_.spheres != p.size() || schedule_.team != team ||
+            schedule_.cut_version != team_cut().version) {
             schedule_ = BondSchedule::of(bonds_, p.size(), team);
             held_ = schedule_.read_by_others(bonds_);
         }
@@ -204,7 +205,8 @@ void accumulate_bond_forces_team(const Particles& p, const Bonds& bonds,
                                  const Team& team) {
     const auto [first, last] = team.range(p.size());
     // A team of another size than the schedule's (OMP_DYNAMIC): this thread's runs of its own.
-    const bool fits = schedule.team == team.size && schedule.spheres == p.size();
+    const bool fits = schedule.team == team.size && schedule.spheres == p.size() &&
+                      schedule.cut_version == team_cut().version;
     const BondSchedule own = fits ? BondSchedule{} : BondSchedule::of(bonds, p.size(), team.size);
     const auto& runs = (fits ? schedule : own).runs[team.index];
     BondSink sink(

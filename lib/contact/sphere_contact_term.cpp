@@ -293,10 +293,11 @@ void SphereContactTerm::prepare(const Particles& p, const StepContext&) {
     partial_.resize((p.size() + rows_per_block - 1) / rows_per_block);
     deferred_.resize(static_cast<std::size_t>(std::max(1, thread_count())));
     const std::size_t team = team_size_for(p.size());
-    if (held_team_ != team || held_build_ != list_.builds()) {
+    if (held_team_ != team || held_build_ != list_.builds() || held_cut_ != team_cut().version) {
         held_ = partners_of_earlier_ranges(p.size(), team);
         held_team_ = team;
         held_build_ = list_.builds();
+        held_cut_ = team_cut().version;
     }
 }
 

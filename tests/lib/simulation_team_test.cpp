@@ -79,7 +79,9 @@ struct KeepThreadCount {
 /// contacts_last: the floor before the contacts (as fiberdem run orders them), so that a
 /// thread kicks the blocks no other thread reads before the contacts' barrier; otherwise the
 /// contacts' barrier comes before the floor.
-Outcome run(int threads, bool term_by_term, bool fused = false, bool contacts_last = true) {
+/// cut: the team's first cut (set_team_cut; the run's balancing moves it every 100 steps).
+Outcome run(int threads, bool term_by_term, bool fused = false, bool contacts_last = true,
+            std::vector<std::size_t> cut = {}) {
     set_thread_count(threads);
     Pile pile;
     const ContactMaterial m{1e7, 0.3, 0.5, 0.5};
@@ -102,6 +104,7 @@ Outcome run(int threads, bool term_by_term, bool fused = false, bool contacts_la
     }
     if (term_by_term) terms.push_back(std::make_unique<test::NoForceTerm>());
     Outcome o;
+    set_team_cut(block_count(pile.p.size()), cut);
     Simulation sim(pile.p, std::move(terms), 1e-6, 0.0);
     for (int s = 0; s < 400; ++s) {
         sim.step(fused && s + 1 < 400);
@@ -126,6 +129,8 @@ TEST_CASE("simulation: one thread team per step gives the bits of term-by-term e
     runs.push_back(run(2, true));
     runs.push_back(run(1, false, true));
     runs.push_back(run(2, false, true));
+    // Thread 0 with one block of the three, thread 1 with two: any cut gives the same bits.
+    runs.push_back(run(2, false, true, true, {0, 1, 3}));
     // The contacts before the floor: other sums, the same on 1 and 2 threads.
     const Outcome c1 = run(1, false, true, false), c2 = run(2, false, true, false);
     CHECK(c2.p.position == c1.p.position);
