@@ -46,6 +46,14 @@ struct TeamCut {
 };
 const TeamCut& team_cut();
 
+/// One move of a cut towards balance: cut[t] is thread t's first block (team + 1 entries),
+/// work[t] the seconds thread t worked since the last move. Each boundary moves by one block
+/// towards the thread with less work when the other's surplus exceeds 1.5 times its own work
+/// per block: moving a block of cost c lowers the larger of the two when the surplus exceeds c,
+/// and the margin keeps noise from moving it. No thread is left without a block.
+std::vector<std::size_t> balanced_cut(std::vector<std::size_t> cut,
+                                      const std::vector<double>& work);
+
 /// The blocks [first, last) of `blocks` that thread t of a team of `team` takes: contiguous,
 /// by the team's cut when one is set for this many blocks and threads, otherwise the first
 /// blocks % team threads one block more. Every loop of the step splits the spheres this way, so

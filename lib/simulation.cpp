@@ -206,19 +206,9 @@ void Simulation::balance(std::size_t n, std::size_t team) {
         cut_.assign(team + 1, 0);
         for (std::size_t t = 0; t < team; ++t) cut_[t + 1] = team_blocks(blocks, t, team).second;
     }
-    // A boundary moves by one block towards the thread with less work when the other's surplus
-    // is more than 1.5 of its blocks on average: moving a block of cost c lowers the larger of
-    // the two when the surplus exceeds c; the margin keeps the host's noise from moving it.
-    for (std::size_t t = 0; t + 1 < team; ++t) {
-        const double a = work_[t].busy, b = work_[t + 1].busy;
-        const auto blocks_of = [&](std::size_t u) {
-            return static_cast<double>(cut_[u + 1] - cut_[u]);
-        };
-        if (a - b > 1.5 * a / blocks_of(t) && cut_[t + 1] - cut_[t] > 1)
-            --cut_[t + 1];
-        else if (b - a > 1.5 * b / blocks_of(t + 1) && cut_[t + 2] - cut_[t + 1] > 1)
-            ++cut_[t + 1];
-    }
+    std::vector<double> busy(team);
+    for (std::size_t t = 0; t < team; ++t) busy[t] = work_[t].busy;
+    cut_ = balanced_cut(std::move(cut_), busy);
     for (ThreadWork& w : work_) w.busy = 0.0;
     set_team_cut(blocks, cut_);
 }
