@@ -20,31 +20,35 @@ inline void pause() {
 #endif
 }
 
-/// Spins until ready() and returns true, or returns false once `limit` has passed.
+/// Waits until ready() and returns true, or returns false once `limit` has passed: spinning for
+/// the first `spin` of it, then yielding the core between tries. A barrier's wait is a few
+/// microseconds, and the first spin catches most; after it a yield costs a system call (about
+/// 1 us) when no other thread wants the core, and hands the core over when one does: more
+/// threads than cores (--threads above the cores, a container whose CPU quota is below its
+/// cores, tests side by side) then still go on at the pace of the cores, not of the
+/// scheduler's time slices.
 template <class Ready>
-bool spin_for(Ready&& ready, Clock::duration limit) {
-    const Clock::time_point until = Clock::now() + limit;
+bool wait_for(Ready&& ready, Clock::duration spin, Clock::duration limit) {
+    const Clock::time_point start = Clock::now();
     for (;;) {
         for (int k = 0; k < 64; ++k) {  // ~1-2 us between clock reads
             if (ready()) return true;
             pause();
         }
-        if (Clock::now() > until) return false;
+        const Clock::duration waited = Clock::now() - start;
+        if (waited > limit) return false;
+        if (waited > spin) std::this_thread::yield();
     }
 }
 
-/// A barrier or the end of a run waits spinning (a wait is a few microseconds); after this it
-/// yields the core between tries, so that more threads than cores (--threads above the cores,
-/// tests side by side) still go on.
-constexpr Clock::duration spin_limit = std::chrono::microseconds(100);
-/// A thread between runs spins this long before it sleeps: the serial part between two steps'
+constexpr Clock::duration spin_limit = std::chrono::microseconds(20);
+/// A thread between runs waits this long before it sleeps: the serial part between two steps'
 /// teams takes microseconds, an output milliseconds.
-constexpr Clock::duration idle_spin_limit = std::chrono::microseconds(200);
+constexpr Clock::duration idle_limit = std::chrono::microseconds(200);
 
 template <class Ready>
 void wait_until(Ready&& ready) {
-    if (spin_for(ready, spin_limit)) return;
-    while (!ready()) std::this_thread::yield();
+    wait_for(ready, spin_limit, Clock::duration::max());
 }
 
 /// True on a thread while it runs a team's job: a team started from there runs as a team of one.
@@ -90,7 +94,7 @@ class TeamThreads {
         in_team = false;
         for (std::size_t t = 1; t < size_; ++t) {
             const auto done = [&] { return done_[t].passed.load(std::memory_order_acquire) >= r; };
-            if (spin_for(done, spin_limit)) continue;
+            if (wait_for(done, spin_limit, std::chrono::microseconds(100))) continue;
             while (!done()) {
                 if (sleeping_.load() > 0) runs_.notify_all();
                 std::this_thread::yield();
@@ -107,7 +111,7 @@ class TeamThreads {
                 r = runs_.load(std::memory_order_acquire);
                 return r != seen;
             };
-            if (!spin_for(started, idle_spin_limit)) {
+            if (!wait_for(started, spin_limit, idle_limit)) {
                 sleeping_.fetch_add(1);
                 for (r = runs_.load(); r == seen; r = runs_.load()) runs_.wait(seen);
                 sleeping_.fetch_sub(1);
