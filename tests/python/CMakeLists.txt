@@ -27,4 +27,10 @@ add_test(NAME bench_tiny
 add_test(NAME peak_smoke
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/bench_smoke_test.py peak
                  $<TARGET_FILE:fiberdem_peak>)
-set_tests_properties(bench_tiny peak_smoke PROPERTIES TIMEOUT 300)
+# The paired 1- and 2-thread runs (bench/paired.sh) on an example, 20 steps, once.
+add_test(NAME bench_paired_smoke
+         COMMAND ${PROJECT_SOURCE_DIR}/bench/paired.sh ${PROJECT_SOURCE_DIR}/examples/fiber_pile/scene.toml
+                 20 1 $<TARGET_FILE:fiberdem>)
+set_tests_properties(bench_paired_smoke PROPERTIES
+  PASS_REGULAR_EXPRESSION "median ratio [0-9]+\\.[0-9]+ \\(1 thread [0-9.]+ s, 2 threads [0-9.]+ s\\)")
+set_tests_properties(bench_tiny peak_smoke bench_paired_smoke PROPERTIES TIMEOUT 300)
