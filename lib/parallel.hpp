@@ -26,8 +26,8 @@ int thread_count();
 /// Cores the process may run on (the default thread count).
 int available_cores();
 
-/// Starting the threads for a loop costs about 0.5 us here and a barrier 0.3 us (OpenMP's took
-/// 3 and 1.4 us): loops of less than some microseconds of work run on one thread. grain: the
+/// Starting the threads for a loop costs about 0.4 us here and a barrier 0.5 us (OpenMP's took
+/// 3.2 and 1.4 us): loops of less than some microseconds of work run on one thread. grain: the
 /// fewest items worth it.
 inline constexpr std::size_t default_grain = 2 * parallel_block;
 
@@ -98,7 +98,8 @@ struct alignas(64) BarrierCount {
 struct Team {
     std::size_t index = 0;  ///< this thread: 0 ... size - 1
     std::size_t size = 1;
-    /// When set (profiling): barrier() adds the seconds this thread waits in it here.
+    /// When set: wait() adds the seconds this thread waits in it here (Simulation::step sets it
+    /// for the balance of the threads' work and the profile).
     double* waited = nullptr;
     /// The team's counters (size of them), for barrier().
     BarrierCount* counts = nullptr;

@@ -178,15 +178,13 @@ TermEnergy Simulation::evaluate_forces_and_kick(VelocityVerlet::Motion& motion, 
         }
         if (team.size > 1)
             work.busy += seconds(start, Clock::now()) - (work.waited - waited_before);
-        // Profiling: the wait for the last thread to finish counts as the team's too.
-        if (profiling_ && team.size > 1) team.barrier();
+        if (profiling_ && team.size > 1) {
+            team.barrier();  // the wait for the last thread to finish counts as the team's too
+            waits[team.index] += work.waited - waited_before;
+        }
         if (team.index == 0) lap(profile_.integration_seconds);
     });
-    if (team_size > 1) {
-        if (profiling_)
-            for (std::size_t t = 0; t < team_size; ++t) waits[t] = work_[t].waited;
-        if (++steps_since_balance_ == balance_interval) balance(n, team_size);
-    }
+    if (team_size > 1 && ++steps_since_balance_ == balance_interval) balance(n, team_size);
     TermEnergy sum;
     for (std::size_t k = 0; k < k_end; ++k) {
         sum += team_terms_[k]->finish();

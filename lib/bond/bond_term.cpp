@@ -151,18 +151,14 @@ class CohesionFiberBondTerm final : public TeamForceTerm {
         if (schedule_.spheres != p.size() || schedule_.team != team ||
             schedule_.cut_version != team_cut().version) {
             schedule_ = BondSchedule::of(bonds_, p.size(), team);
-            held_ = schedule_.read_by_others(bonds_);
+            held_ = {schedule_.read_by_others(bonds_), team, schedule_.cut_version};
         }
         partials_.prepare(p.size(), team);
     }
     /// The blocks of the spheres that a thread's bond groups read in another thread's range:
     /// for fibers in sphere order, the blocks on either side of each range boundary.
     void hold_blocks(std::size_t team, std::vector<std::uint8_t>& held) const override {
-        if (team != schedule_.team || held.size() != held_.size()) {
-            std::fill(held.begin(), held.end(), 1);
-            return;
-        }
-        for (std::size_t b = 0; b < held.size(); ++b) held[b] |= held_[b];
+        held_.mark(team, held);
     }
     void compute_team(const Particles& p, ForceTorque& ft, const StepContext&,
                       const Team& team) override {
@@ -180,7 +176,7 @@ class CohesionFiberBondTerm final : public TeamForceTerm {
   private:
     Bonds& bonds_;
     BondSchedule schedule_;
-    std::vector<std::uint8_t> held_;  // schedule_.read_by_others
+    HeldBlocks held_;  // schedule_.read_by_others
     BondPartials partials_;
 };
 
@@ -204,7 +200,8 @@ void accumulate_bond_forces_team(const Particles& p, const Bonds& bonds,
                                  const BondSchedule& schedule, BondPartials& out, ForceTorque& ft,
                                  const Team& team) {
     const auto [first, last] = team.range(p.size());
-    // A team of another size than the schedule's (OMP_DYNAMIC): this thread's runs of its own.
+    // A team the schedule was not made for (another size, or the cut moved since): this thread's
+    // runs of its own.
     const bool fits = schedule.team == team.size && schedule.spheres == p.size() &&
                       schedule.cut_version == team_cut().version;
     const BondSchedule own = fits ? BondSchedule{} : BondSchedule::of(bonds, p.size(), team.size);

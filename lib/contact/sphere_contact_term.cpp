@@ -293,11 +293,9 @@ void SphereContactTerm::prepare(const Particles& p, const StepContext&) {
     partial_.resize((p.size() + rows_per_block - 1) / rows_per_block);
     deferred_.resize(static_cast<std::size_t>(std::max(1, thread_count())));
     const std::size_t team = team_size_for(p.size());
-    if (held_team_ != team || held_build_ != list_.builds() || held_cut_ != team_cut().version) {
-        held_ = partners_of_earlier_ranges(p.size(), team);
-        held_team_ = team;
+    if (!held_.current(team) || held_build_ != list_.builds()) {
+        held_ = {partners_of_earlier_ranges(p.size(), team), team, team_cut().version};
         held_build_ = list_.builds();
-        held_cut_ = team_cut().version;
     }
 }
 
@@ -320,11 +318,7 @@ std::vector<std::uint8_t> SphereContactTerm::partners_of_earlier_ranges(std::siz
 }
 
 void SphereContactTerm::hold_blocks(std::size_t team, std::vector<std::uint8_t>& held) const {
-    if (team != held_team_ || held.size() != held_.size()) {
-        std::fill(held.begin(), held.end(), 1);
-        return;
-    }
-    for (std::size_t b = 0; b < held.size(); ++b) held[b] |= held_[b];
+    held_.mark(team, held);
 }
 
 void SphereContactTerm::compute_team(const Particles& p, ForceTorque& ft, const StepContext& ctx,

@@ -113,10 +113,8 @@ class SphereContactTerm final : public TeamForceTerm {
     std::vector<double> reach_;
     double allowed_ = 0.0;  ///< sqrt(list_.allowed2()) [m]
     bool drift_watched_ = false;
-    std::vector<std::uint8_t> held_;  ///< partners_of_earlier_ranges of the current list
-    std::size_t held_team_ = 0;       ///< the team size held_ was made for
-    std::size_t held_build_ = 0;      ///< the list build it was made from
-    std::uint64_t held_cut_ = 0;      ///< and the team's cut (team_cut().version)
+    HeldBlocks held_;             ///< partners_of_earlier_ranges of the current list
+    std::size_t held_build_ = 0;  ///< the list build held_ was made from
     std::size_t contacts_ = 0;
     double max_overlap_ = 0.0;
 };

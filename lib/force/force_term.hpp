@@ -87,6 +87,26 @@ class ForceTerm {
                              double /*moved*/) {}
 };
 
+/// The blocks a term holds (TeamForceTerm::hold_blocks), as made for one team size and cut.
+struct HeldBlocks {
+    std::vector<std::uint8_t> flags;  ///< per block of parallel_block spheres: 1 = held
+    std::size_t team = 0;             ///< the team size they were made for
+    std::uint64_t cut_version = 0;    ///< and the team's cut (team_cut().version)
+
+    /// Whether they hold for a team of `team_size` threads and the current cut.
+    bool current(std::size_t team_size) const {
+        return team == team_size && cut_version == team_cut().version;
+    }
+    /// held[b] |= flags[b]; every block when they are not current (the safe answer).
+    void mark(std::size_t team_size, std::vector<std::uint8_t>& held) const {
+        if (!current(team_size) || held.size() != flags.size()) {
+            std::fill(held.begin(), held.end(), 1);
+            return;
+        }
+        for (std::size_t b = 0; b < held.size(); ++b) held[b] |= flags[b];
+    }
+};
+
 /// A term whose evaluation comes in three parts: prepare() on one thread, compute_team() on
 /// every thread of a team at once, finish() on one thread, which returns the energy. compute()
 /// runs the three with a team of its own; Simulation::step runs the compute_team of all the
