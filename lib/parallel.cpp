@@ -177,9 +177,9 @@ std::vector<std::size_t> balanced_cut(std::vector<std::size_t> cut,
     const auto blocks_of = [&](std::size_t t) { return static_cast<double>(cut[t + 1] - cut[t]); };
     for (std::size_t t = 0; t + 2 < cut.size() && t + 1 < work.size(); ++t) {
         const double a = work[t], b = work[t + 1];
-        if (a - b > 1.5 * a / blocks_of(t) && cut[t + 1] - cut[t] > 1)
+        if (a - b > 1.1 * a / blocks_of(t) && cut[t + 1] - cut[t] > 1)
             --cut[t + 1];
-        else if (b - a > 1.5 * b / blocks_of(t + 1) && cut[t + 2] - cut[t + 1] > 1)
+        else if (b - a > 1.1 * b / blocks_of(t + 1) && cut[t + 2] - cut[t + 1] > 1)
             ++cut[t + 1];
     }
     return cut;

@@ -15,9 +15,11 @@
 
 namespace fiberdem {
 
-/// Spheres (or bonds, or rows) per block of a parallel loop. Large enough that a block's work
-/// (~10 us) dwarfs the scheduling, small enough that 4,000 spheres still make 8 blocks.
-inline constexpr std::size_t parallel_block = 512;
+/// Spheres (or bonds, or rows) per block of a parallel loop, and the step by which the threads'
+/// cut moves (balanced_cut): 4,000 spheres make 16 blocks, so that the cut can give a thread on
+/// a slower core 7 of them (docs/performance.md, "Unequal cores"). Smaller blocks cost more in
+/// the loops' ends than they gain: 128 made the 50,000-sphere pile 3 % slower.
+inline constexpr std::size_t parallel_block = 256;
 
 /// Sets the number of threads of the time loop (>= 1). Not from inside a team.
 void set_thread_count(int threads);
@@ -48,9 +50,10 @@ const TeamCut& team_cut();
 
 /// One move of a cut towards balance: cut[t] is thread t's first block (team + 1 entries),
 /// work[t] the seconds thread t worked since the last move. Each boundary moves by one block
-/// towards the thread with less work when the other's surplus exceeds 1.5 times its own work
-/// per block: moving a block of cost c lowers the larger of the two when the surplus exceeds c,
-/// and the margin keeps noise from moving it. No thread is left without a block.
+/// towards the thread with less work when the other's surplus exceeds 1.1 times its own work
+/// per block: moving a block of cost c lowers the larger of the two when the surplus d exceeds
+/// c, and leaves a surplus 2c - d < 0.9 c the other way, which does not move it back. No
+/// thread is left without a block.
 std::vector<std::size_t> balanced_cut(std::vector<std::size_t> cut,
                                       const std::vector<double>& work);
 

@@ -13,7 +13,7 @@ namespace fiberdem {
 FIBERDEM_HOT_LOOP double NeighborList::farthest2(const Particles& p, std::size_t begin,
                                                  std::size_t end) const {
     // Every sphere of the block, with no early exit: a branch per sphere would keep the loop
-    // from being vectorised, and a block is 512 spheres.
+    // from being vectorised, and a block is parallel_block spheres.
     const Vec3* __restrict x = p.position.data();
     const Eigen::Vector3f* __restrict x0 = x_at_build_.data();
     const Vec3 origin = origin_;

@@ -100,12 +100,16 @@ TEST_CASE("parallel: a cut moves one block towards the thread with less work", "
     // 8 blocks, 4 each: thread 0's surplus of 5 s exceeds 1.5 of its 2.5 s per block.
     CHECK(balanced_cut({0, 4, 8}, {10.0, 5.0}) == Cut{0, 3, 8});
     CHECK(balanced_cut({0, 4, 8}, {5.0, 10.0}) == Cut{0, 5, 8});
-    // A surplus of 2 s is less than 1.5 x 2.5 s: moving a block would not help.
+    // A surplus of 2 s is less than 1.1 x 2.5 s: moving a block would not help.
     CHECK(balanced_cut({0, 4, 8}, {10.0, 8.0}) == Cut{0, 4, 8});
+    // 3 s exceed 2.75 s: the block moves, and leaves 7.5 s against 9.5 s, whose surplus of 2 s
+    // is less than 1.1 x 9.5 s / 5 = 2.09 s: it does not move back.
+    CHECK(balanced_cut({0, 4, 8}, {10.0, 7.0}) == Cut{0, 3, 8});
+    CHECK(balanced_cut({0, 3, 8}, {7.5, 9.5}) == Cut{0, 3, 8});
     // Thread 0 gives its second block, and keeps its last one however much it works.
     CHECK(balanced_cut({0, 2, 8}, {100.0, 1.0}) == Cut{0, 1, 8});
     CHECK(balanced_cut({0, 1, 8}, {100.0, 1.0}) == Cut{0, 1, 8});
-    // Three threads: thread 0's 11 s of surplus exceed 1.5 x 7 s; threads 1 (now three
+    // Three threads: thread 0's 11 s of surplus exceed 1.1 x 7 s; threads 1 (now three
     // blocks) and 2 are even.
     CHECK(balanced_cut({0, 2, 4, 6}, {14.0, 3.0, 3.0}) == Cut{0, 1, 4, 6});
 }

@@ -129,8 +129,8 @@ TEST_CASE("simulation: one thread team per step gives the bits of term-by-term e
     runs.push_back(run(2, true));
     runs.push_back(run(1, false, true));
     runs.push_back(run(2, false, true));
-    // Thread 0 with one block of the three, thread 1 with two: any cut gives the same bits.
-    runs.push_back(run(2, false, true, true, {0, 1, 3}));
+    // Thread 0 with one block, thread 1 with the others: any cut gives the same bits.
+    runs.push_back(run(2, false, true, true, {0, 1, block_count(Pile().p.size())}));
     // The contacts before the floor: other sums, the same on 1 and 2 threads.
     const Outcome c1 = run(1, false, true, false), c2 = run(2, false, true, false);
     CHECK(c2.p.position == c1.p.position);
@@ -161,15 +161,18 @@ TEST_CASE("simulation: one thread team per step gives the bits of term-by-term e
 
 TEST_CASE("simulation: a thread kicks before the barrier only blocks no other thread reads",
           "[simulation][threads]") {
-    // 3 blocks of 512 spheres, on 2 threads: thread 0 has blocks 0 and 1, thread 1 block 2
-    // (team_blocks). Spheres 2 mm apart on a line, none touching, but for three pairs moved
-    // next to each other: 10 with 1100 (threads 0 and 1), 600 with 700 (both thread 0), 1030
-    // with 1200 (both thread 1).
+    // 3 blocks of B = parallel_block spheres, on 2 threads: thread 0 has blocks 0 and 1,
+    // thread 1 block 2 (team_blocks). Spheres 2 mm apart on a line, none touching, but for
+    // three pairs moved next to each other: 10 with 2B + 76 (threads 0 and 1), B + 88 with
+    // B + 188 (both thread 0), 2B + 6 with 2B + 176 (both thread 1).
+    constexpr int B = static_cast<int>(parallel_block);
+    static_assert(B > 188, "the pairs of thread 0 lie in block 1");
     const std::size_t n = 3 * parallel_block;
     Particles p;
     for (std::size_t k = 0; k < n; ++k)
         p.add(Vec3(2e-3 * static_cast<double>(k), 0.0, 0.0), r, 1000.0, 0, 0);
-    for (const auto& [i, j] : {std::pair<int, int>{10, 1100}, {600, 700}, {1030, 1200}})
+    for (const auto& [i, j] :
+         {std::pair<int, int>{10, 2 * B + 76}, {B + 88, B + 188}, {2 * B + 6, 2 * B + 176}})
         p.position[static_cast<std::size_t>(j)] =
             p.position[static_cast<std::size_t>(i)] + Vec3(0.0, 0.0, 1.5 * r);
     const StepContext ctx{0.0, 1e-6};
@@ -187,7 +190,7 @@ TEST_CASE("simulation: a thread kicks before the barrier only blocks no other th
     gravity.prepare(p, ctx);
     CHECK(held_by(gravity) == Held{0, 0, 0});
 
-    // The contacts: thread 0's row 10 reads sphere 1100 (block 2) and leaves its force for
+    // The contacts: thread 0's row 10 reads sphere 2B + 76 (block 2) and leaves its force for
     // thread 1.
     SphereContactTerm contacts({m}, nullptr, 0.1e-3, 1.0);
     contacts.prepare(p, ctx);
@@ -195,8 +198,8 @@ TEST_CASE("simulation: a thread kicks before the barrier only blocks no other th
     CHECK(held_by(contacts) == Held{0, 0, 1});
 
     // Bonds along one chain 0 - 1 - ... - (n - 1), in groups of 8: thread 0's group of bonds
-    // 1016 ... 1023 reads sphere 1024 (block 2), and thread 1 evaluates that group too, which
-    // reads spheres 1016 ... 1023 (block 1).
+    // 2B - 8 ... 2B - 1 reads sphere 2B (block 2), and thread 1 evaluates that group too, which
+    // reads spheres 2B - 8 ... 2B - 1 (block 1).
     Bonds bonds;
     for (std::size_t k = 0; k + 1 < n; ++k) {
         bonds.i.push_back(static_cast<std::int32_t>(k));

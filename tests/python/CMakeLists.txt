@@ -27,10 +27,10 @@ add_test(NAME bench_tiny
 add_test(NAME peak_smoke
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/bench_smoke_test.py peak
                  $<TARGET_FILE:fiberdem_peak>)
-# The paired 1- and 2-thread runs (bench/paired.sh) on an example, 20 steps, once.
+# The paired 1-thread (on each core) and 2-thread runs (bench/paired.sh) on an example, 20 steps, once.
 add_test(NAME bench_paired_smoke
          COMMAND ${PROJECT_SOURCE_DIR}/bench/paired.sh ${PROJECT_SOURCE_DIR}/examples/fiber_pile/scene.toml
                  20 1 $<TARGET_FILE:fiberdem>)
 set_tests_properties(bench_paired_smoke PROPERTIES
-  PASS_REGULAR_EXPRESSION "median ratio [0-9]+\\.[0-9]+ \\(1 thread [0-9.]+ s, 2 threads [0-9.]+ s\\)")
+  PASS_REGULAR_EXPRESSION "median speed-up [0-9]+\\.[0-9]+, bound [0-9]+\\.[0-9]+, use [0-9]+\\.[0-9]+ \\(1 thread [0-9.]+ s on the faster core")
 set_tests_properties(bench_tiny peak_smoke bench_paired_smoke PROPERTIES TIMEOUT 300)
