@@ -17,8 +17,8 @@ namespace fiberdem {
 
 /// Spheres (or bonds, or rows) per block of a parallel loop, and the step by which the threads'
 /// cut moves (balanced_cut): 4,000 spheres make 16 blocks, so that the cut can give a thread on
-/// a slower core 7 of them (docs/performance.md, "Unequal cores"). Smaller blocks cost more in
-/// the loops' ends than they gain: 128 made the 50,000-sphere pile 3 % slower.
+/// a slower core 7 of them (docs/performance.md, "Unequal cores"). Smaller ones gained no more
+/// there and made the 50,000-sphere pile 3 % slower (128).
 inline constexpr std::size_t parallel_block = 256;
 
 /// Sets the number of threads of the time loop (>= 1). Not from inside a team.

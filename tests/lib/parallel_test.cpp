@@ -97,7 +97,7 @@ TEST_CASE("parallel: a team started inside a team runs on its thread alone", "[p
 
 TEST_CASE("parallel: a cut moves one block towards the thread with less work", "[parallel]") {
     using Cut = std::vector<std::size_t>;
-    // 8 blocks, 4 each: thread 0's surplus of 5 s exceeds 1.5 of its 2.5 s per block.
+    // 8 blocks, 4 each: thread 0's surplus of 5 s exceeds 1.1 of its 2.5 s per block.
     CHECK(balanced_cut({0, 4, 8}, {10.0, 5.0}) == Cut{0, 3, 8});
     CHECK(balanced_cut({0, 4, 8}, {5.0, 10.0}) == Cut{0, 5, 8});
     // A surplus of 2 s is less than 1.1 x 2.5 s: moving a block would not help.
