@@ -211,6 +211,10 @@ nlohmann::json performance_json(const Simulation& sim, const Model& model, const
                       {"other", other}};
     // Only a team of several threads waits; a run of one thread has no entry.
     if (prof.thread_wait_seconds.size() > 1) j["thread_wait_s"] = prof.thread_wait_seconds;
+    if (prof.team_cut.size() > 2) {
+        j["team_cut"] = prof.team_cut;
+        j["team_cut_moves"] = prof.cut_moves;
+    }
     if (bond_updates > 0) j["ns_per_bond_update"] = 1e9 * bonds / bond_updates;
     if (contact_updates > 0) j["ns_per_contact"] = 1e9 * spheres / contact_updates;
     if (wall_contact_updates > 0) j["ns_per_wall_contact"] = 1e9 * walls / wall_contact_updates;
@@ -246,6 +250,19 @@ void print_profile(std::ostream& os, const nlohmann::json& perf) {
             os << part;
         }
         os << "\n";
+    }
+    if (perf.contains("team_cut")) {
+        // Where the threads' spheres begin and end, as the run's balancing left it.
+        os << "  threads' spheres";
+        const auto& cut = perf["team_cut"];
+        for (std::size_t t = 0; t + 1 < cut.size(); ++t) {
+            const auto first = cut[t].get<std::size_t>(), end = cut[t + 1].get<std::size_t>();
+            os << (t > 0 ? "," : "") << " thread " << t << " " << first << "-"
+               << (end > first ? end - 1 : first);
+        }
+        const auto moves = perf["team_cut_moves"].get<std::size_t>();
+        os << " (the balancing moved the cut " << moves << (moves == 1 ? " time" : " times")
+           << ")\n";
     }
 }
 

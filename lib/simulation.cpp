@@ -136,6 +136,7 @@ TermEnergy Simulation::evaluate_forces_and_kick(VelocityVerlet::Motion& motion, 
         held_.assign(block_count(n), 0);
         for (const TeamForceTerm* term : team_terms_) term->hold_blocks(team_size, held_);
         wait = last_two_stage || std::find(held_.begin(), held_.end(), 1) != held_.end();
+        if (profile_.team_cut.size() != team_size + 1) record_cut(n, team_size);
     }
     if (work_.size() < team_size) work_.resize(team_size);
     run_team(n, [&](const Team& shared) {
@@ -206,9 +207,17 @@ void Simulation::balance(std::size_t n, std::size_t team) {
     }
     std::vector<double> busy(team);
     for (std::size_t t = 0; t < team; ++t) busy[t] = work_[t].busy;
-    cut_ = balanced_cut(std::move(cut_), busy);
+    std::vector<std::size_t> cut = balanced_cut(cut_, busy);
     for (ThreadWork& w : work_) w.busy = 0.0;
+    if (cut != cut_) ++profile_.cut_moves;
+    cut_ = std::move(cut);
     set_team_cut(blocks, cut_);
+    record_cut(n, team);
+}
+
+void Simulation::record_cut(std::size_t n, std::size_t team) {
+    profile_.team_cut.assign(team + 1, n);
+    for (std::size_t t = 0; t < team; ++t) profile_.team_cut[t] = team_range(n, t, team).first;
 }
 
 void Simulation::step(bool then_step) {

@@ -4,7 +4,9 @@ that every parallel loop really runs on threads) for 600 steps, long enough for 
 floor and each other, gives byte-identical particle and bond series and energy balance on 1, 2
 and 3 threads. The run must have had sphere-sphere and wall contacts, or it would not test the
 contact passes. With --profile, run.json reports each thread's wait at the team's barriers: one
-entry per thread, each between 0 and the loop time (and none on one thread)."""
+entry per thread, each between 0 and the loop time (and none on one thread); and the team's cut:
+from sphere 0 to the last, every thread with spheres, moved at most once per 100 steps (the
+balancing's interval)."""
 
 import json
 import shutil
@@ -35,11 +37,19 @@ def test(exe, source):
             waits = perf.get("thread_wait_s")
             if threads == 1:
                 check(waits is None, f"1 thread reports waits: {waits}")
+                check("team_cut" not in perf, f"1 thread reports a cut: {perf.get('team_cut')}")
                 continue
             check(waits is not None and len(waits) == threads,
                   f"{threads} threads: thread_wait_s = {waits}")
             check(all(0.0 <= w <= perf["loop_s"] for w in waits),
                   f"{threads} threads: waits {waits} outside [0, {perf['loop_s']}] s")
+            cut, moves = perf.get("team_cut"), perf.get("team_cut_moves")
+            check(cut is not None and len(cut) == threads + 1 and cut[0] == 0 and
+                  cut[-1] == perf["spheres"] == 1200 and
+                  all(a < b for a, b in zip(cut, cut[1:])),
+                  f"{threads} threads: team_cut = {cut}")
+            check(isinstance(moves, int) and 0 <= moves <= 600 // 100,
+                  f"{threads} threads: team_cut_moves = {moves}")
         compared = 0
         for f in sorted(outputs[1].iterdir()):
             if f.name == "run.json":  # timings
