@@ -211,8 +211,8 @@ nlohmann::json performance_json(const Simulation& sim, const Model& model, const
                       {"other", other}};
     // Only a team of several threads waits; a run of one thread has no entry.
     if (prof.thread_wait_seconds.size() > 1) j["thread_wait_s"] = prof.thread_wait_seconds;
-    if (prof.team_cut.size() > 2) {
-        j["team_cut"] = prof.team_cut;
+    if (const std::vector<std::size_t> cut = sim.thread_spheres(); !cut.empty()) {
+        j["team_cut"] = cut;
         j["team_cut_moves"] = prof.cut_moves;
     }
     if (bond_updates > 0) j["ns_per_bond_update"] = 1e9 * bonds / bond_updates;

@@ -136,7 +136,6 @@ TermEnergy Simulation::evaluate_forces_and_kick(VelocityVerlet::Motion& motion, 
         held_.assign(block_count(n), 0);
         for (const TeamForceTerm* term : team_terms_) term->hold_blocks(team_size, held_);
         wait = last_two_stage || std::find(held_.begin(), held_.end(), 1) != held_.end();
-        if (profile_.team_cut.size() != team_size + 1) record_cut(n, team_size);
     }
     if (work_.size() < team_size) work_.resize(team_size);
     run_team(n, [&](const Team& shared) {
@@ -212,12 +211,14 @@ void Simulation::balance(std::size_t n, std::size_t team) {
     if (cut != cut_) ++profile_.cut_moves;
     cut_ = std::move(cut);
     set_team_cut(blocks, cut_);
-    record_cut(n, team);
 }
 
-void Simulation::record_cut(std::size_t n, std::size_t team) {
-    profile_.team_cut.assign(team + 1, n);
-    for (std::size_t t = 0; t < team; ++t) profile_.team_cut[t] = team_range(n, t, team).first;
+std::vector<std::size_t> Simulation::thread_spheres() const {
+    const std::size_t team = work_.size(), n = p_.size();  // work_: one per thread of the team
+    if (team < 2) return {};
+    std::vector<std::size_t> first(team + 1, n);
+    for (std::size_t t = 0; t < team; ++t) first[t] = team_range(n, t, team).first;
+    return first;
 }
 
 void Simulation::step(bool then_step) {

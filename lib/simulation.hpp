@@ -70,10 +70,7 @@ class Simulation {
         /// Per thread of the force team: seconds spent waiting for the others at its barriers
         /// (the team's imbalance; empty until a team of more than one thread has run).
         std::vector<double> thread_wait_seconds;
-        /// The team's division of the spheres, last as it ran: thread t takes spheres
-        /// [team_cut[t], team_cut[t + 1]) (empty until a team of more than one thread has run),
-        /// and how many times balance has moved it.
-        std::vector<std::size_t> team_cut;
+        /// How many times balance has moved the team's cut (thread_spheres).
         std::size_t cut_moves = 0;
     };
     void enable_profile() {
@@ -81,6 +78,9 @@ class Simulation {
         profile_.term_seconds.assign(terms_.size(), 0.0);
     }
     const Profile& profile() const { return profile_; }
+    /// The team's division of the spheres as it runs now: thread t takes spheres
+    /// [first[t], first[t + 1]); empty until a team of more than one thread has run a step.
+    std::vector<std::size_t> thread_spheres() const;
 
   private:
     TermEnergy evaluate_forces(double dt);
@@ -94,8 +94,6 @@ class Simulation {
     /// Every balance_interval steps of a team: moves the team's cut (set_team_cut) by the
     /// threads' work since the last time.
     void balance(std::size_t n, std::size_t team);
-    /// The team's cut in spheres into profile_.team_cut.
-    void record_cut(std::size_t n, std::size_t team);
 
     /// Per thread of the team: seconds of work in its teams since the last balance, and seconds
     /// waited at barriers in all (its own cache line: every thread adds to its own each step).
