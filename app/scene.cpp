@@ -1072,4 +1072,13 @@ class SceneParser {
 
 Scene load_scene(const std::filesystem::path& file) { return SceneParser(file).parse(); }
 
+std::vector<std::pair<std::string, std::vector<std::string>>> scene_keys() {
+    const auto strings = [](KeyList keys) {
+        return std::vector<std::string>(keys.begin(), keys.end());
+    };
+    return {{"simulation", strings(simulation_keys)}, {"materials.NAME", strings(material_keys)},
+            {"fibers", strings(fiber_keys)},          {"walls", strings(wall_keys)},
+            {"contacts", strings(contacts_keys)},     {"copies", strings(random_keys)}};
+}
+
 }  // namespace fiberdem::app

@@ -8,6 +8,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "geometry/discretise.hpp"
@@ -125,5 +126,10 @@ struct Scene {
 /// Parses and validates a scene file. Throws SceneError on any problem (unknown key with the
 /// list of valid ones, wrong type, value out of range with its valid range, missing key).
 Scene load_scene(const std::filesystem::path& file);
+
+/// The keys the parser accepts in each table a user writes, by the table's name as docs/scene.md
+/// writes it ("simulation", "materials.NAME", "fibers", "walls", "contacts"), and the keys of
+/// random copies ("copies"); a test checks that docs/scene.md lists exactly these.
+std::vector<std::pair<std::string, std::vector<std::string>>> scene_keys();
 
 }  // namespace fiberdem::app

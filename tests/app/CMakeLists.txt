@@ -19,6 +19,7 @@ catch_discover_tests(app_output_tests)
 # Each test case writes its TOML files into a fresh directory under the system temp folder.
 add_executable(scene_tests scene_test.cpp)
 target_link_libraries(scene_tests PRIVATE fiberdem_app fiberdem_catch_main fiberdem_warnings)
+target_compile_definitions(scene_tests PRIVATE FIBERDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 catch_discover_tests(scene_tests)
 # --- end scene_tests -----------------------------------------------------------------------------
 

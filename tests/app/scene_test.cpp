@@ -3,9 +3,13 @@
 
 #include "app/scene.hpp"
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <map>
+#include <set>
 #include <string>
 #include <string_view>
 
@@ -424,4 +428,79 @@ TEST_CASE("load_scene: a missing scene file is a clear error", "[scene][errors]"
     } catch (const SceneError& e) {
         CHECK(std::string(e.what()) == missing.string() + ": scene file not found");
     }
+}
+
+namespace {
+
+/// The keys docs/scene.md's key table lists per table ("simulation", "materials.NAME", ...): the
+/// first column names the table (empty: the row above's), the second holds one or more keys in
+/// backticks; `copies.K` is key K of random copies ("copies").
+std::map<std::string, std::set<std::string>> documented_keys() {
+    std::ifstream in(fs::path(FIBERDEM_SOURCE_DIR) / "docs" / "scene.md");
+    REQUIRE(in);
+    std::map<std::string, std::set<std::string>> keys;
+    std::string line, table;
+    bool in_table = false;
+    const auto backticked = [](const std::string& cell) {
+        std::vector<std::string> out;
+        for (std::size_t a = cell.find('`'); a != std::string::npos;) {
+            const std::size_t b = cell.find('`', a + 1);
+            if (b == std::string::npos) break;
+            out.push_back(cell.substr(a + 1, b - a - 1));
+            a = cell.find('`', b + 1);
+        }
+        return out;
+    };
+    while (std::getline(in, line)) {
+        if (line.rfind("| table | key |", 0) == 0) {
+            in_table = true;
+            continue;
+        }
+        if (!in_table) continue;
+        if (line.empty() || line[0] != '|') break;
+        if (line.rfind("|---", 0) == 0) continue;
+        std::vector<std::string> cells;
+        std::size_t from = 1;
+        for (std::size_t bar; cells.size() < 2 && (bar = line.find('|', from)) != std::string::npos;
+             from = bar + 1)
+            cells.push_back(line.substr(from, bar - from));
+        REQUIRE(cells.size() == 2);
+        if (const auto t = backticked(cells[0]); !t.empty()) {
+            table = t[0];
+            for (const char c : {'[', ']'})
+                table.erase(std::remove(table.begin(), table.end(), c), table.end());
+        }
+        for (const std::string& key : backticked(cells[1])) {
+            if (key.rfind("copies.", 0) == 0)
+                keys["copies"].insert(key.substr(7));
+            else
+                keys[table].insert(key);
+        }
+    }
+    return keys;
+}
+
+}  // namespace
+
+TEST_CASE("scene: docs/scene.md lists exactly the keys the parser accepts", "[scene][docs]") {
+    const auto documented = documented_keys();
+    for (const auto& [table, accepted] : fiberdem::app::scene_keys()) {
+        INFO("table " << table);
+        REQUIRE(documented.count(table) == 1);
+        std::set<std::string> want(accepted.begin(), accepted.end());
+        if (table == "copies") {
+            // The copies row documents random, box and mesh in its valid column.
+            for (const char* k : {"random", "box", "mesh"}) want.erase(k);
+        }
+        std::set<std::string> missing, extra;
+        std::set_difference(want.begin(), want.end(), documented.at(table).begin(),
+                            documented.at(table).end(), std::inserter(missing, missing.end()));
+        std::set_difference(documented.at(table).begin(), documented.at(table).end(), want.begin(),
+                            want.end(), std::inserter(extra, extra.end()));
+        for (const auto& k : missing) UNSCOPED_INFO("accepted but not documented: " << k);
+        for (const auto& k : extra) UNSCOPED_INFO("documented but not accepted: " << k);
+        CHECK(missing.empty());
+        CHECK(extra.empty());
+    }
+    CHECK(documented.size() == fiberdem::app::scene_keys().size());
 }
