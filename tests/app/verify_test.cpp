@@ -119,8 +119,8 @@ TEST_CASE("verify: the discrete cantilever converges to Timoshenko at second ord
 }
 
 TEST_CASE(
-    "verify: the critical-step estimate is below the bisected stable step and within 3x "
-    "for D = 0 ... 100",
+    "verify: the critical-step estimate is below the bisected stable step and above 0.45 "
+    "of it for D = 0 ... 100",
     "[verify][time step]") {
     const auto rows = critical_step_study({0.0, 0.01, 0.1, 1.0, 10.0, 100.0}, 3000);
     REQUIRE(rows.size() == 18);
@@ -129,7 +129,9 @@ TEST_CASE(
                   << " s, stable " << r.dt_stable << " s, ratio " << r.ratio() << "\n";
         INFO(r.system << ", D = " << r.D << ": estimate / stable = " << r.ratio());
         CHECK(r.ratio() <= 1.0);
-        CHECK(r.ratio() >= 1.0 / 3.0);
+        // Measured: 0.50 at the lowest (chain of 8, D >= 1; docs/accuracy.md); 0.45 keeps a
+        // margin for the bisection's 0.1 % and fails if the estimate loses a factor 1.1.
+        CHECK(r.ratio() >= 0.45);
     }
 }
 

@@ -27,5 +27,14 @@ catch_discover_tests(lib_tests)
 # LanesOf (lib/simd/lanes.hpp): an out-of-line copy, shared by the clones, is called with another
 # CPU's vector convention (the plane walls' loop crashed so). No function of the library may
 # name LanesOf.
-add_test(NAME lanes_all_inlined
-  COMMAND sh -c "! '${CMAKE_NM}' -C '$<TARGET_FILE:fiberdem_lib>' | grep -E ' [TtWw] .*LanesOf<'")
+set(no_lanes ${CMAKE_CURRENT_SOURCE_DIR}/no_lanes_symbols.sh)
+add_test(NAME lanes_all_inlined COMMAND ${no_lanes} ${CMAKE_NM} $<TARGET_FILE:fiberdem_lib>)
+# The check itself must fail on a library with out-of-line LanesOf code and on a missing file.
+add_library(lanes_out_of_line STATIC lanes_out_of_line.cpp)
+target_link_libraries(lanes_out_of_line PRIVATE fiberdem_lib fiberdem_warnings)
+add_test(NAME lanes_check_catches_out_of_line
+  COMMAND ${no_lanes} ${CMAKE_NM} $<TARGET_FILE:lanes_out_of_line>)
+add_test(NAME lanes_check_fails_without_library
+  COMMAND ${no_lanes} ${CMAKE_NM} ${CMAKE_CURRENT_BINARY_DIR}/no_such_library.a)
+set_tests_properties(lanes_check_catches_out_of_line lanes_check_fails_without_library
+  PROPERTIES WILL_FAIL TRUE)
