@@ -3,7 +3,6 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
-#include <cassert>
 #include <cmath>
 
 namespace fiberdem {
@@ -20,12 +19,6 @@ constexpr double sqr(double x) { return x * x; }
 /// a > b ? x : y. The contact kernel chooses this way, so that the same code runs on W contacts
 /// at once (LanesOf<W>, lib/simd/lanes.hpp, chooses lane by lane).
 constexpr double if_greater(double a, double b, double x, double y) { return a > b ? x : y; }
-
-/// sqrt that clamps round-off negatives to zero but asserts on a real negative argument.
-inline double safe_sqrt(double x) {
-    assert(x > -1e-12);
-    return std::sqrt(x > 0.0 ? x : 0.0);
-}
 
 /// Quaternion of the rotation by the vector `phi` [rad] (axis * angle), exact for any angle.
 /// Below 0.06 rad the series of cos(h) and sin(h)/(2h), h = angle/2, to h^6 is exact to

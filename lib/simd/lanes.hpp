@@ -34,7 +34,7 @@ struct LanesOf {
     // several CPUs (lib/cpu_dispatch.hpp) and must inline all of it: an out-of-line copy is
     // compiled for one CPU and called with the vector convention of another (the plane walls'
     // loop crashed in sqrt so). sqrt and if_greater are forced; forcing every operator too
-    // made the bond kernel 4 % slower. A test checks that the library holds no LanesOf code.
+    // made the bond kernel slower. A test checks that the library holds no LanesOf code.
     using Vector = typename VectorOf<W>::type;
     Vector v;
 
@@ -160,8 +160,8 @@ FIBERDEM_AVX512_LOOP decltype(auto) in_lanes_8(Loop& loop) {
 
 /// Runs loop.template operator()<L>() in the lanes this CPU runs fastest: L = LanesOf<8> with
 /// AVX-512 (eight lanes are one instruction, and its 32 registers hold the kernels' values),
-/// LanesOf<4> elsewhere (eight would be two AVX instructions and spill: the bond loop was 8 %
-/// slower so, docs/performance.md). The width is chosen once per machine, so every thread
+/// LanesOf<4> elsewhere (eight would be two AVX instructions and spill, which made the bond loop
+/// slower, docs/performance.md). The width is chosen once per machine, so every thread
 /// gets the same bits. The bond, contact and wall loops run this way.
 template <class Loop>
 decltype(auto) in_fastest_lanes(Loop&& loop) {
