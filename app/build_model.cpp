@@ -7,7 +7,7 @@
 
 #include "app/fiber_source.hpp"
 #include "geometry/overlap.hpp"
-#include "geometry/triangle_mesh.hpp"
+#include "geometry/mesh_file.hpp"
 #include "lib/bond/bond_creation.hpp"
 #include "lib/bond/bond_term.hpp"
 #include "lib/contact/sphere_contact_term.hpp"

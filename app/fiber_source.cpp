@@ -6,7 +6,7 @@
 #include "geometry/curve_file.hpp"
 #include "geometry/gmsh_source.hpp"
 #include "geometry/mesh_query.hpp"
-#include "geometry/triangle_mesh.hpp"
+#include "geometry/mesh_file.hpp"
 
 namespace fiberdem::app {
 

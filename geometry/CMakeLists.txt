@@ -12,7 +12,7 @@ add_library(fiberdem_geometry STATIC
   gmsh_session.cpp
   gmsh_source.cpp
   mesh_query.cpp
-  triangle_mesh.cpp
+  mesh_file.cpp
   placement.cpp
 )
 target_include_directories(fiberdem_geometry PUBLIC ${PROJECT_SOURCE_DIR} ${GMSH_INCLUDE_DIR})

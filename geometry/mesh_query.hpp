@@ -6,12 +6,10 @@
 #include <unordered_map>
 #include <vector>
 
+#include "lib/wall/triangle_closest_point.hpp"
 #include "lib/wall/triangle_mesh.hpp"
 
 namespace fiberdem::geometry {
-
-/// The point of triangle (a, b, c) nearest to p (Ericson, Real-Time Collision Detection, 5.1.5).
-Vec3 closest_point_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c);
 
 /// Generalised winding number of the closed mesh around p: the solid angle of every triangle
 /// seen from p (van Oosterom and Strackee 1983) over 4 pi. For a closed mesh it is +-1 inside

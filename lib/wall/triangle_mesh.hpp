@@ -5,7 +5,7 @@
 // Convention (normals from winding): for a triangle (v0, v1, v2) the normal
 //     n = (v1 - v0) x (v2 - v0) / |(v1 - v0) x (v2 - v0)|
 // points INTO the domain, i.e. towards the side where the spheres are. The readers
-// (geometry/triangle_mesh.hpp) orient every triangle consistently with its neighbours and, for a
+// (geometry/mesh_file.hpp) orient every triangle consistently with its neighbours and, for a
 // closed mesh, make the normals point inwards (the spheres are inside); `flip_normals` in the
 // scene reverses all of them (spheres outside a closed body).
 

@@ -11,7 +11,7 @@
 #include <string>
 
 #include "app/build_model.hpp"
-#include "geometry/triangle_mesh.hpp"
+#include "geometry/mesh_file.hpp"
 #include "tests/app/temp_dir.hpp"
 
 namespace fs = std::filesystem;

@@ -10,8 +10,8 @@ add_executable(geometry_tests
 target_link_libraries(geometry_tests PRIVATE fiberdem_geometry fiberdem_catch_main fiberdem_warnings)
 catch_discover_tests(geometry_tests)
 
-# --- gmsh sources and wall meshes (gmsh_source.cpp, triangle_mesh.cpp); data in tests/geometry/data
-add_executable(geometry_gmsh_tests gmsh_source_test.cpp triangle_mesh_test.cpp)
+# --- gmsh sources and wall meshes (gmsh_source.cpp, mesh_file.cpp); data in tests/geometry/data
+add_executable(geometry_gmsh_tests gmsh_source_test.cpp mesh_file_test.cpp)
 target_link_libraries(geometry_gmsh_tests PRIVATE fiberdem_geometry fiberdem_catch_main fiberdem_warnings)
 target_compile_definitions(geometry_gmsh_tests PRIVATE
   FIBERDEM_GEOMETRY_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")

@@ -1,4 +1,4 @@
-#include "geometry/triangle_mesh.hpp"
+#include "geometry/mesh_file.hpp"
 
 #include <gmsh.h>
 #include <unistd.h>
@@ -209,11 +209,11 @@ TEST_CASE("triangle mesh: bad files are refused with the file and the problem") 
 
 TEST_CASE("mesh query: closest points, winding numbers and distances on a unit cube") {
     const Vec3 a(0, 0, 0), b(1, 0, 0), c(0, 1, 0);
-    CHECK((closest_point_on_triangle(Vec3(0.2, 0.3, 5), a, b, c) - Vec3(0.2, 0.3, 0)).norm() <=
-          1e-16);                                                                    // face
-    CHECK(closest_point_on_triangle(Vec3(0.5, -2, 1), a, b, c) == Vec3(0.5, 0, 0));  // edge
-    CHECK(closest_point_on_triangle(Vec3(-1, -1, 0), a, b, c) == a);                 // vertex
-    CHECK(closest_point_on_triangle(Vec3(1, 1, 0), a, b, c).isApprox(Vec3(0.5, 0.5, 0)));
+    const auto closest = [&](const Vec3& p) { return closest_point_on_triangle(p, a, b, c).q; };
+    CHECK((closest(Vec3(0.2, 0.3, 5)) - Vec3(0.2, 0.3, 0)).norm() <= 1e-16);  // face
+    CHECK(closest(Vec3(0.5, -2, 1)) == Vec3(0.5, 0, 0));                      // edge
+    CHECK(closest(Vec3(-1, -1, 0)) == a);                                     // vertex
+    CHECK(closest(Vec3(1, 1, 0)).isApprox(Vec3(0.5, 0.5, 0)));
 
     TriangleMesh m;
     for (const auto& t : cube(Vec3(0, 0, 0), 1.0)) {

@@ -1,4 +1,4 @@
-#include "geometry/triangle_mesh.hpp"
+#include "geometry/mesh_file.hpp"
 
 #include <gmsh.h>
 
