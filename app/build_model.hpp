@@ -24,6 +24,8 @@ struct FiberRecord {
     double spacing = 0.0;  ///< chord spacing used [m]
 };
 
+/// The live state of a run built from a Scene (DESIGN.md §1 calls it the System): the spheres,
+/// the bonds, the fibers they came from and the walls.
 struct Model {
     Particles particles;
     Bonds bonds;

@@ -57,11 +57,11 @@ std::vector<CriticalStepRow> critical_step_study(const std::vector<double>& damp
                                                  long steps) {
     // Touching spheres r = 0.5 mm, rho = 1000 kg/m^3, Y = 1e7 Pa, nu = 0.3, bending on.
     constexpr double r = 0.5e-3, rho = 1000.0, s_0 = 1.0e-3;
-    struct System {
+    struct StudiedSystem {
         std::string name;
         std::function<BondedSystem(double D)> make;
     };
-    const std::vector<System> systems = {
+    const std::vector<StudiedSystem> systems = {
         {"pair",
          [=](double D) {
              return straight_chain(2, r, rho, s_0, FiberMaterial{1.0e7, 0.3, D, D}, true);
@@ -85,7 +85,7 @@ std::vector<CriticalStepRow> critical_step_study(const std::vector<double>& damp
          }},
     };
     std::vector<CriticalStepRow> rows;
-    for (const System& sys : systems) {
+    for (const StudiedSystem& sys : systems) {
         for (const double D : damping_ratios) {
             auto make = [&sys, D] { return sys.make(D); };
             BondedSystem probe = make();
