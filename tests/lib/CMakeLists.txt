@@ -11,10 +11,15 @@ add_executable(lib_tests
   contact/contact_lanes_test.cpp
   contact/hertz_restitution_test.cpp
   contact/sphere_contact_term_test.cpp
+  contact/sphere_contact_gradient_test.cpp
   contact/fiber_contact_test.cpp
   wall/plane_wall_test.cpp
   wall/incline_test.cpp
   wall/mesh_wall_test.cpp
+  wall/plane_wall_gradient_test.cpp
+  wall/mesh_wall_gradient_test.cpp
+  force/gravity_test.cpp
+  force/viscous_damping_test.cpp
   integrate/velocity_verlet_test.cpp
   parallel_test.cpp
   simulation_team_test.cpp
