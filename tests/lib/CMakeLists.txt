@@ -20,11 +20,15 @@ add_executable(lib_tests
   wall/mesh_wall_gradient_test.cpp
   force/gravity_test.cpp
   force/viscous_damping_test.cpp
+  force/term_regression_test.cpp
   integrate/velocity_verlet_test.cpp
   parallel_test.cpp
   simulation_team_test.cpp
 )
 target_link_libraries(lib_tests PRIVATE fiberdem_lib fiberdem_catch_main fiberdem_warnings)
+# The regression files (tests/reference/) and app/build_model.cpp, whose terms each need one.
+target_compile_definitions(lib_tests PRIVATE FIBERDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                             FIBERDEM_VERSION="${PROJECT_VERSION}")
 catch_discover_tests(lib_tests)
 # --- end lib_tests ------------------------------------------------------------------------------
 
