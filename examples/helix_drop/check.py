@@ -6,7 +6,9 @@
      t_c = sqrt(2 (z_0 - r) / g);
   3. at rest: the coil's shape against the inserted one (after the best rigid fit) and its
      height (2 R + r when it lies on its side).
-Usage: check.py OUT   (OUT from: build/fiberdem run examples/helix_drop/scene.toml --out OUT)"""
+Usage: check.py OUT   (OUT from: build/fiberdem run examples/helix_drop/scene.toml --out OUT)
+Exits 1 when a figure is off by more than its tolerance (the figures at rest: for a run to
+the scene's 0.25 s)."""
 
 import sys
 import xml.etree.ElementTree as ET
@@ -17,6 +19,10 @@ import numpy as np
 
 R, C, S0, RADIUS, G = 5e-3, 5e-3 / (2 * np.pi), 1e-3, 0.5e-3, 9.81
 TRANSLATE = np.array([0.0, 0.0, 0.015])
+CHORD_TOLERANCE, HELIX_TOLERANCE = 1e-12, 1e-10  # relative, m; measured 2.7e-14, 1.9e-12 m
+FALL_TOLERANCE = 1e-12     # m; velocity Verlet is exact for a constant force (measured 1.6e-15)
+SHAPE_TOLERANCE = 1e-4     # m, 2 % of R; measured 9.2e-5 m at most
+AT_REST = 0.25             # s, the scene's duration
 
 
 def helix_distance(x):
@@ -51,6 +57,11 @@ def main(out):
     print(f"free fall: first contact at t_c = {t_c:.5f} s; before it the lowest centre "
           f"follows z_0 - g t^2/2 to {max(fall):.1e} m over {len(fall)} outputs")
 
+    ok = (np.abs(chords - S0).max() / S0 <= CHORD_TOLERANCE
+          and helix_distance(x0).max() <= HELIX_TOLERANCE and max(fall) <= FALL_TOLERANCE)
+    if series[-1][0] < AT_REST - 1e-9:
+        print(f"ended at t = {series[-1][0]:.3f} s: the figures at rest need the run to {AT_REST} s")
+        return ok
     x = meshio.read(out / series[-1][1]).points
     a, b = x0 - x0.mean(0), x - x.mean(0)
     u, _, vt = np.linalg.svd(a.T @ b)
@@ -59,7 +70,9 @@ def main(out):
     print(f"at t = {series[-1][0]:.3f} s: shape change (best rigid fit) rms {np.sqrt((dev ** 2).mean()):.1e} m, "
           f"max {dev.max():.1e} m; top of the coil at z = {x[:, 2].max() + RADIUS:.5f} m "
           f"(lying on its side: 2 R + 2 r = {2 * R + 2 * RADIUS:.5f} m)")
+    return (ok and dev.max() <= SHAPE_TOLERANCE
+            and abs(x[:, 2].max() + RADIUS - 2 * R - 2 * RADIUS) <= SHAPE_TOLERANCE)
 
 
 if __name__ == "__main__":
-    main(sys.argv[1])
+    sys.exit(0 if main(sys.argv[1]) else 1)

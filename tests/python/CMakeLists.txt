@@ -19,6 +19,19 @@ foreach(t ${FIBERDEM_PY_TESTS})
                    $<TARGET_FILE:fiberdem> ${PROJECT_SOURCE_DIR})
 endforeach()
 
+# Every example's README figure (examples/*/check.py), one test per example; and that every
+# example has one. Full runs of all: scripts/check-examples.sh.
+set(FIBERDEM_EXAMPLE_CHECKS arc_relax arcs_drop cantilever fiber_break fiber_bundle fiber_pile
+    helix_drop helix_spring incline_friction)
+foreach(e ${FIBERDEM_EXAMPLE_CHECKS})
+  add_test(NAME example_${e}
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/example_check_test.py
+                   $<TARGET_FILE:fiberdem> ${PROJECT_SOURCE_DIR} ${e})
+endforeach()
+add_test(NAME example_checks_complete
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/example_check_test.py
+                 $<TARGET_FILE:fiberdem> ${PROJECT_SOURCE_DIR} --complete)
+
 # The benchmark driver and the machine-peak program on tiny sizes (bench/README.md, issue 7):
 # they must not rot. The speed itself is measured by bench/run.sh, not asserted here.
 add_test(NAME bench_tiny

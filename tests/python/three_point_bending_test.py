@@ -8,6 +8,9 @@ moving plunger is written as a walls series: at every output time its corners ar
 prescribed velocity has carried them, the supports stay put."""
 
 import math
+import re
+import subprocess
+import sys
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
@@ -84,6 +87,17 @@ def test(exe, source):
         check(worst <= 1e-15, f"a wall vertex is {worst} m off its prescribed height")
         print(f"[measured] walls series: {len(walls)} files, vertices on their prescribed path "
               f"to {worst:.1e} m")
+
+        # The example's own check.py on the same output gives the README's slope figure.
+        p = subprocess.run([sys.executable, str(source / "examples/three_point_bending/check.py"),
+                            str(out)], capture_output=True, text=True, timeout=600)
+        check(p.returncode == 0, f"check.py exit {p.returncode}: {p.stderr[-2000:]}")
+        m = re.search(r"slope dP/dw over w = 0.3 .. 1.0 mm: (\S+) N/m, (\S+) % against", p.stdout)
+        check(m is not None, f"check.py printed no slope: {p.stdout}")
+        check(abs(float(m.group(1)) / slope - 1.0) <= 1e-4 and  # printed to 5 digits
+              abs(float(m.group(2))) <= 100 * SLOPE_TOLERANCE,
+              f"check.py: {m.group(0)}, this test: {slope} N/m")
+        print(f"[measured] check.py: {m.group(0)}")
 
 
 if __name__ == "__main__":
