@@ -29,6 +29,10 @@ EXAMPLES = {
          lambda w, w_eb: abs(w_eb - 2.3240e-3) <= 1e-7 and abs(w / w_eb - 1) <= 0.005)]),
     "fiber_break": ([], [
         (r"wave speed c = (\S+) m/s", lambda c: abs(c - 45.4) <= 0.05),
+        (r"fiber 0: bond extensions of its left half (\S+) m, a v / c = (\S+) m",
+         lambda e, ex: abs(ex - 2.974e-4) <= 1e-7 and abs(e / ex - 1) <= 0.02),
+        (r"fiber 1: bond extensions of its left half (\S+) m, a v / c = (\S+) m",
+         lambda e, ex: abs(ex - 4.296e-4) <= 1e-7 and abs(e / ex - 1) <= 0.02),
         (r"broken bonds \[88\]", lambda: True)]),
     # The full run takes about 10 s on an idle core.
     "fiber_bundle": ([], [
