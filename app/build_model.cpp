@@ -304,7 +304,7 @@ Box bounding_box(const Particles& p) {
 double energy_floor(const Scene& scene, const Model& model) {
     double scale = 0.0;
     for (std::size_t b = 0; b < model.bonds.size(); ++b)
-        scale += model.bonds.coeff(b).k_n * sqr(model.bonds.coeff(b).s_0);
+        scale += model.bonds.stiffness(b).k_n * sqr(model.bonds.s_0[b]);
     const Box box = bounding_box(model.particles);
     const double L = (box.hi - box.lo).norm();
     for (std::size_t i = 0; i < model.particles.size(); ++i)

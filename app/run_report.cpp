@@ -5,6 +5,7 @@
 #include <ostream>
 #include <sstream>
 
+#include "lib/bond/bond_term.hpp"
 #include "lib/parallel.hpp"
 
 namespace fiberdem::app {
@@ -171,6 +172,9 @@ nlohmann::json performance_json(const Simulation& sim, const Model& model, const
         {"bonds", model.bonds.count_intact()},
         {"sphere_steps_per_s", loop_seconds > 0 ? sphere_steps / loop_seconds : 0.0},
         {"bond_updates", bond_updates},
+        // Bond evaluations outside the lanes (the last bonds % lane width, lib/bond/bond_term.cpp)
+        {"bond_scalar_evaluations", model.bonds.scalar_evaluations},
+        {"bond_lane_width", bond_lane_width()},
         {"contacts_end", contacts.sphere_contacts()},
         {"wall_contacts_end", contacts.wall_contacts()},
         {"neighbor_builds",
@@ -232,7 +236,8 @@ void print_profile(std::ostream& os, const nlohmann::json& perf) {
                       loop > 0 ? 100.0 * x / loop : 0.0);
         os << line;
         if (part == "bonds" && perf.contains("ns_per_bond_update"))
-            os << "  " << fmt(perf["ns_per_bond_update"].get<double>()) << " ns per bond update";
+            os << "  " << fmt(perf["ns_per_bond_update"].get<double>()) << " ns per bond update, "
+               << perf["bond_scalar_evaluations"].get<std::uint64_t>() << " outside the lanes";
         if (part == "contacts" && perf.contains("ns_per_contact"))
             os << "  " << fmt(perf["ns_per_contact"].get<double>()) << " ns per contact";
         os << "\n";

@@ -51,10 +51,10 @@ struct Beam {
 };
 
 Beam beam_of(const BondedSystem& s) {
-    const BondCoefficients& c = s.bonds.coeff(0);
+    const BondStiffness c = s.bonds.stiffness(0);
+    const double s_0 = s.bonds.s_0[0];
     // k_b = Y* I / s_0 and k_t = G* A / s_0: the chain's EI = Y* I and shear rigidity G* A.
-    return Beam{c.s_0, s.p.mass[1], c.k_b * c.s_0, c.k_t * c.s_0, s.p.mass[1] / c.s_0,
-                c.k_t, c.k_b};
+    return Beam{s_0, s.p.mass[1], c.k_b * s_0, c.k_t * s_0, s.p.mass[1] / s_0, c.k_t, c.k_b};
 }
 
 // Exact static tip deflection of the discrete chain under loads F[k] (z, on sphere k = 1..N).
@@ -113,7 +113,7 @@ double small_load(CantileverLoad load, const Beam& b, int N) {
 double discrete_first_omega(BondedSystem& s) {
     auto terms = bond_terms(s);
     const UndampedModes modes(
-        linearise(s.p, terms, linearise_step * s.bonds.coeff(0).s_0, linearise_step));
+        linearise(s.p, terms, linearise_step * s.bonds.s_0[0], linearise_step));
     return modes.omega()[0];
 }
 

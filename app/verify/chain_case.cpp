@@ -14,7 +14,7 @@ VerifyCase axial_chain_case(bool quick) {
     const FiberMaterial material{1.0e7, 0.3, 0.0, 0.0};
     auto make = [=] { return straight_chain(N, r, rho, s_0, material, true); };
     BondedSystem probe = make();
-    const double k_n = probe.bonds.coeff(0).k_n;
+    const double k_n = probe.bonds.stiffness(0).k_n;
     const double m = probe.p.mass[0];
     // Mode k of the free-free chain: u_n = cos(k pi (n + 1/2) / N), n = 0 .. N-1.
     auto omega = [&](std::size_t k) {

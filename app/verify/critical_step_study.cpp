@@ -10,7 +10,7 @@ namespace fiberdem::app {
 
 bool stays_bounded(const std::function<BondedSystem()>& make, double dt, long steps) {
     BondedSystem s = make();
-    const double s_0 = s.bonds.coeff(0).s_0;
+    const double s_0 = s.bonds.s_0[0];
     const double omega = 2.0 / critical_step(s.p, bond_terms(s));
     std::mt19937_64 gen(31);
     std::uniform_real_distribution<double> u(-1.0, 1.0);

@@ -31,8 +31,8 @@ BondedSystem shear_pair() {
 }
 
 double shear_omega(const BondedSystem& s) {
-    const BondCoefficients& c = s.bonds.coeff(0);
-    const BondRest& rest = s.bonds.rest(0);
+    const BondStiffness c = s.bonds.stiffness(0);
+    const BondRest rest = s.bonds.rest(0);
     const Particles& p = s.p;
     return std::sqrt(c.k_t * (1.0 / p.mass[0] + 1.0 / p.mass[1] + sqr(rest.l_i) / p.inertia[0] +
                               sqr(rest.l_j) / p.inertia[1]));
@@ -40,7 +40,7 @@ double shear_omega(const BondedSystem& s) {
 
 // The shear displacement s_t = P(n)(A_j - A_i) of bond 0, as the model computes it.
 Vec3 shear_displacement(const BondedSystem& s) {
-    const BondRest& rest = s.bonds.rest(0);
+    const BondRest rest = s.bonds.rest(0);
     const Particles& p = s.p;
     const Vec3 d = p.position[1] - p.position[0];
     const Vec3 n = d.normalized();
@@ -55,8 +55,7 @@ VerifyCase axial_pair_case(double D, bool quick) {
     const FiberMaterial m{1.0e7, 0.3, D, D};
     auto make = [m] { return straight_chain(2, r_eq, rho_eq, s_0_eq, m, true); };
     BondedSystem probe = make();
-    const BondCoefficients& k = probe.bonds.coeff(0);
-    const double omega_0 = std::sqrt(k.k_n / k.m_star);
+    const double omega_0 = std::sqrt(probe.bonds.stiffness(0).k_n / probe.bonds.coeff(0).m_star);
     const double T = 2.0 * pi / omega_0;
     const double u_0 = 0.01 * s_0_eq;
 
@@ -99,8 +98,7 @@ VerifyCase axial_pair_case(double D, bool quick) {
 ShearFrequencyCheck shear_pair_frequencies() {
     BondedSystem s = shear_pair();
     auto terms = bond_terms(s);
-    const Linearised lin =
-        linearise(s.p, terms, linearise_step * s.bonds.coeff(0).s_0, linearise_step);
+    const Linearised lin = linearise(s.p, terms, linearise_step * s.bonds.s_0[0], linearise_step);
     const UndampedModes modes(lin);
     ShearFrequencyCheck check;
     check.omega_formula = shear_omega(s);
@@ -119,7 +117,7 @@ VerifyCase shear_pair_case(bool quick) {
     BondedSystem probe = shear_pair();
     const double omega = shear_omega(probe);
     const double T = 2.0 * pi / omega;
-    const double s_0 = probe.bonds.coeff(0).s_0;
+    const double s_0 = probe.bonds.s_0[0];
     // Small enough that the geometric nonlinearity, O((y_0/s_0)^2), stays below 1e-9.
     const double y_0 = 1e-5 * s_0;
 

@@ -53,7 +53,7 @@ double critical_step(const Particles& p, const std::vector<std::unique_ptr<Force
 double energy_floor(const BondedSystem& s, double g) {
     double scale = 0.0;
     for (std::size_t b = 0; b < s.bonds.size(); ++b)
-        scale += s.bonds.coeff(b).k_n * sqr(s.bonds.rest(b).s_0);
+        scale += s.bonds.stiffness(b).k_n * sqr(s.bonds.rest(b).s_0);
     Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity());
     Vec3 hi = -lo;
     for (const Vec3& x : s.p.position) {

@@ -83,8 +83,7 @@ StabilityCell stability_cell(double Y, double r, double D, double mass_ratio, Sp
     cell.dt = dt_over_critical * critical_step(s.p, make_terms());
 
     // Kick: random velocities of 1e-3 s_0 omega_axial, spins of the same surface speed.
-    const BondCoefficients& c = s.bonds.coeff(0);
-    const double speed = 1e-3 * s_0 * std::sqrt(c.k_n / c.m_star);
+    const double speed = 1e-3 * s_0 * std::sqrt(s.bonds.stiffness(0).k_n / s.bonds.coeff(0).m_star);
     std::mt19937_64 gen(5);
     std::normal_distribution<double> n;
     for (std::size_t i = 0; i < s.p.size(); ++i) {

@@ -7,7 +7,7 @@
 namespace fiberdem {
 
 BondCoefficients BondCoefficients::from_materials(const BondSphere& i, const BondSphere& j,
-                                                  double s_0, double s_max) {
+                                                  double s_max) {
     const FiberMaterial& a = i.material;
     const FiberMaterial& b = j.material;
     BondCoefficients c{};
@@ -22,22 +22,24 @@ BondCoefficients BondCoefficients::from_materials(const BondSphere& i, const Bon
     c.A = pi * sqr(c.r_star);
     c.I_area = pi * sqr(sqr(c.r_star)) / 4.0;
     const double J_area = 2.0 * c.I_area;
-
-    c.s_0 = s_0;
     c.s_max = s_max;
-    c.k_n = c.Y_star * c.A / s_0;
-    c.k_t = c.G_star * c.A / s_0;
-    c.k_b = c.Y_star * c.I_area / s_0;
-    c.k_tw = c.G_star * J_area / s_0;
 
-    // The pair damping ratio of the seed: D = d / (2 sqrt(k m*)). Damping ratios may differ
-    // between the two materials; the mean is used so that the coefficient stays symmetric.
+    // k = K / s_0 for K = Y* A, G* A, Y* I, G* J.
+    BondScales& k = c.scales;
+    k.Y_A = c.Y_star * c.A;
+    k.G_A = c.G_star * c.A;
+    k.Y_I = c.Y_star * c.I_area;
+    k.G_J = c.G_star * J_area;
+
+    // The pair damping ratio of the seed: D = d / (2 sqrt(k m*)), so d = 2 D sqrt(K m*) /
+    // sqrt(s_0). Damping ratios may differ between the two materials; the mean is used so that
+    // the coefficient stays symmetric.
     const double D_n = 0.5 * (a.D_n + b.D_n);
     const double D_t = 0.5 * (a.D_t + b.D_t);
-    c.d_n = 2.0 * D_n * std::sqrt(c.k_n * c.m_star);
-    c.d_t = 2.0 * D_t * std::sqrt(c.k_t * c.m_star);
-    c.d_b = 2.0 * D_t * std::sqrt(c.k_b * c.I_star);
-    c.d_tw = 2.0 * D_t * std::sqrt(c.k_tw * c.I_star);
+    k.C_n = 2.0 * D_n * std::sqrt(k.Y_A * c.m_star);
+    k.C_t = 2.0 * D_t * std::sqrt(k.G_A * c.m_star);
+    k.C_b = 2.0 * D_t * std::sqrt(k.Y_I * c.I_star);
+    k.C_tw = 2.0 * D_t * std::sqrt(k.G_J * c.I_star);
     return c;
 }
 

@@ -1,5 +1,9 @@
 #pragma once
-// Coefficients of one cohesion fiber bond from the material data (DESIGN.md §3.1, §3.2).
+// Coefficients of the cohesion fiber bonds from the material data (DESIGN.md §3.1, §3.2). A set
+// belongs to a material pair and a pair of radii: the rest length s_0 is the bond's own, and its
+// stiffness and damping follow from the set and s_0 (BondScalesOf::at), in the bond kernel.
+
+#include <cmath>
 
 namespace fiberdem {
 
@@ -19,18 +23,49 @@ struct BondSphere {
     FiberMaterial material;
 };
 
-/// Per-bond coefficients; the hot function never sees a Poisson's ratio.
+/// Stiffness and damping of one bond (S = double) or of W bonds (S = LanesOf<W>).
+template <class S>
+struct BondStiffnessOf {
+    S k_n;   ///< normal stiffness [N/m]
+    S k_t;   ///< shear stiffness [N/m]
+    S k_b;   ///< bending stiffness [N m/rad]
+    S k_tw;  ///< twisting stiffness [N m/rad]
+    S d_n;   ///< normal damping [N s/m]
+    S d_t;   ///< shear damping [N s/m]
+    S d_b;   ///< bending damping [N m s/rad]
+    S d_tw;  ///< twisting damping [N m s/rad]
+};
+using BondStiffness = BondStiffnessOf<double>;
+
+/// What a bond's stiffness and damping scale from, whatever its rest length: k = K / s_0 and
+/// d = 2 D sqrt(k m*) = C / sqrt(s_0).
+template <class S>
+struct BondScalesOf {
+    S Y_A;   ///< Y* A [N]
+    S G_A;   ///< G* A [N]
+    S Y_I;   ///< Y* I [N m^2]
+    S G_J;   ///< G* J [N m^2]
+    S C_n;   ///< 2 D_n sqrt(Y* A m*) [N s / m^(1/2)]
+    S C_t;   ///< 2 D_t sqrt(G* A m*)
+    S C_b;   ///< 2 D_t sqrt(Y* I I*)
+    S C_tw;  ///< 2 D_t sqrt(G* J I*)
+
+    /// k_n = Y* A / s_0, k_t = G* A / s_0, k_b = Y* I / s_0, k_tw = G* J / s_0, and
+    /// d = 2 D sqrt(k m*) (I* for the rotations): one division and one square root per bond.
+    [[gnu::always_inline]] BondStiffnessOf<S> at(const S& s_0) const {
+        using std::sqrt;
+        const S inv_s_0 = S(1.0) / s_0;
+        const S root = sqrt(inv_s_0);
+        return {Y_A * inv_s_0, G_A * inv_s_0, Y_I * inv_s_0, G_J * inv_s_0,
+                C_n * root,    C_t * root,    C_b * root,    C_tw * root};
+    }
+};
+using BondScales = BondScalesOf<double>;
+
+/// The coefficients that bonds between spheres of one material pair and radii share.
 struct BondCoefficients {
-    double k_n;    ///< normal stiffness [N/m]
-    double k_t;    ///< shear stiffness [N/m]
-    double k_b;    ///< bending stiffness [N m/rad]
-    double k_tw;   ///< twisting stiffness [N m/rad]
-    double d_n;    ///< normal damping [N s/m]
-    double d_t;    ///< shear damping [N s/m]
-    double d_b;    ///< bending damping [N m s/rad]
-    double d_tw;   ///< twisting damping [N m s/rad]
-    double s_0;    ///< rest length [m]
-    double s_max;  ///< maxDistanceBond: the bond breaks when s > s_max [m]
+    BondScales scales;  ///< what the hot loop reads
+    double s_max;       ///< maxDistanceBond: the bond breaks when s > s_max [m]
 
     // Intermediate quantities, kept for reports and tests.
     double Y_star;  ///< [Pa]
@@ -41,9 +76,12 @@ struct BondCoefficients {
     double A;       ///< bond cross-section [m^2]
     double I_area;  ///< second moment of area pi r*^4/4 [m^4]
 
-    /// DESIGN.md §3: Y*, G*, A = pi r*^2, k = Y* A / s_0, d = 2 D sqrt(k m*), and the beam terms.
-    static BondCoefficients from_materials(const BondSphere& i, const BondSphere& j, double s_0,
-                                           double s_max);
+    /// DESIGN.md §3: Y*, G*, A = pi r*^2, the beam terms, and the scales of k = Y* A / s_0 and
+    /// d = 2 D sqrt(k m*).
+    static BondCoefficients from_materials(const BondSphere& i, const BondSphere& j, double s_max);
+
+    /// Stiffness and damping of a bond of rest length s_0 [m].
+    BondStiffness at(double s_0) const { return scales.at(s_0); }
 };
 
 }  // namespace fiberdem

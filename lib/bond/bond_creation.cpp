@@ -62,7 +62,7 @@ std::optional<std::string> create_fiber_bonds(const Particles& p,
                   spec.keep_original_shape ? rest_from_current(ends, p.radius[i], p.radius[j])
                                            : rest_straight(s_0, p.radius[i], p.radius[j]),
                   BondCoefficients::from_materials(bond_sphere(p, materials, i),
-                                                   bond_sphere(p, materials, j), s_0, spec.s_max),
+                                                   bond_sphere(p, materials, j), spec.s_max),
                   !spec.keep_original_shape);
     }
     return std::nullopt;

@@ -28,19 +28,41 @@ template <class L>
             lanes_q<L>([&](int k) { return p.orientation[j[k]]; })};
 }
 
-/// The rest states of bonds b ... b + L::width - 1.
+/// The rest states of bonds b ... b + L::width - 1, as Bonds::rest composes each.
 template <class L>
 [[gnu::always_inline]] inline BondRestOf<L> rest_in_lanes(const Bonds& bonds, std::size_t b) {
-    auto rest = [&](int k) -> const BondRest& {
-        return bonds.rest(b + static_cast<std::size_t>(k));
+    auto shape = [&](int k) -> const BondShape& {
+        return bonds.shapes[bonds.shape_of[b + static_cast<std::size_t>(k)]];
     };
-    return {lanes3<L>([&](int k) { return rest(k).a_i; }),
-            lanes3<L>([&](int k) { return rest(k).a_j; }),
-            lanes_q<L>([&](int k) { return rest(k).q_rel0; }),
-            lanes<L>([&](int k) { return rest(k).l_i; }),
-            lanes<L>([&](int k) { return rest(k).l_j; }),
-            lanes<L>([&](int k) { return rest(k).s_0; }),
-            lanes<L>([&](int k) { return rest(k).f_i; })};
+    const L s_0 = lanes<L>([&](int k) { return bonds.s_0[b + static_cast<std::size_t>(k)]; });
+    const L f_i = lanes<L>([&](int k) { return shape(k).f_i; });
+    const L f_j = lanes<L>([&](int k) { return shape(k).f_j; });
+    return {lanes3<L>([&](int k) { return shape(k).a_i; }),
+            lanes3<L>([&](int k) { return shape(k).a_j; }),
+            lanes_q<L>([&](int k) { return shape(k).q_rel0; }),
+            f_i * s_0,
+            f_j * s_0,
+            s_0,
+            f_i,
+            f_j};
+}
+
+/// The coefficient scales of bonds b ... b + L::width - 1: one set in every lane when the bonds
+/// share it, each bond's own otherwise (the same values either way).
+template <class L>
+[[gnu::always_inline]] inline BondScalesOf<L> scales_in_lanes(const Bonds& bonds, std::size_t b,
+                                                              bool one_kind) {
+    if (one_kind) {
+        const BondScales& c = bonds.coeff(b).scales;
+        return {L(c.Y_A), L(c.G_A), L(c.Y_I), L(c.G_J), L(c.C_n), L(c.C_t), L(c.C_b), L(c.C_tw)};
+    }
+    auto c = [&](int k) -> const BondScales& {
+        return bonds.coeff(b + static_cast<std::size_t>(k)).scales;
+    };
+    return {lanes<L>([&](int k) { return c(k).Y_A; }), lanes<L>([&](int k) { return c(k).G_A; }),
+            lanes<L>([&](int k) { return c(k).Y_I; }), lanes<L>([&](int k) { return c(k).G_J; }),
+            lanes<L>([&](int k) { return c(k).C_n; }), lanes<L>([&](int k) { return c(k).C_t; }),
+            lanes<L>([&](int k) { return c(k).C_b; }), lanes<L>([&](int k) { return c(k).C_tw; })};
 }
 
 }  // namespace fiberdem

@@ -31,10 +31,18 @@ struct OwnSpheres {
 class BondSink {
   public:
     BondSink(const Bonds& bonds, ForceTorque& ft, OwnSpheres own, BondPartials& out,
-             std::vector<std::uint32_t>& broken)
-        : bonds_(bonds), ft_(ft), own_(own), out_(out), broken_(broken) {}
+             std::size_t thread)
+        : bonds_(bonds),
+          ft_(ft),
+          own_(own),
+          out_(out),
+          broken_(out.broken[thread]),
+          scalar_out_(out.scalar[thread]) {}
     BondSink(const BondSink&) = delete;
-    ~BondSink() { store(); }
+    ~BondSink() {
+        store();
+        scalar_out_ += scalar_;
+    }
 
     [[gnu::always_inline]] void add(std::size_t b, const Vec3& force_on_j, const Vec3& torque_on_i,
                                     const Vec3& torque_on_j, double energy, double dissipation) {
@@ -60,6 +68,7 @@ class BondSink {
         sum_.potential += energy;
         sum_.dissipation += dissipation;
     }
+    void count_scalar() { ++scalar_; }
     void breaks(std::size_t b) const {
         const std::int32_t lo = std::min(bonds_.i[b], bonds_.j[b]);
         if (own_.holds(lo)) broken_.push_back(static_cast<std::uint32_t>(b));
@@ -75,22 +84,26 @@ class BondSink {
     OwnSpheres own_;
     BondPartials& out_;
     std::vector<std::uint32_t>& broken_;
+    std::uint64_t& scalar_out_;
     std::size_t block_ = none;
     TermEnergy sum_;
+    std::uint64_t scalar_ = 0;
 };
 
 /// The groups [g_begin, g_end) of BondSchedule::group bonds, in order, each as runs of L::width
-/// bonds. A run of intact bonds of one kind is evaluated in L (one SIMD instruction per run's
-/// operation), any other bond by the scalar kernel; which, depends on the bonds only, so that
-/// every thread that evaluates a bond gets the same bits. The results go bond by bond, in bond
-/// order, to the sink. Bonds are only read: one that breaks is reported to the sink and marked
-/// after the team (BondPartials::apply_breaks).
+/// bonds. Every run of L::width bonds is evaluated in L (one SIMD instruction per run's
+/// operation), whatever the bonds' rest lengths, shapes and coefficient sets, and a lane whose
+/// bond is broken is dropped; only the last bonds.size() % L::width bonds take the scalar kernel.
+/// Which, depends on the bond's index only, so that every thread that evaluates a bond gets the
+/// same bits. The results go bond by bond, in bond order, to the sink. Bonds are only read: one
+/// that breaks is reported to the sink and marked after the team (BondPartials::apply_breaks).
 template <bool Bending, bool Damping, class L>
 [[gnu::always_inline]] inline void bond_groups_of(const Particles& p, const Bonds& bonds,
                                                   std::size_t g_begin, std::size_t g_end,
                                                   BondSink& sink) {
     auto one = [&](std::size_t b) {
         if (!bonds.intact[b]) return;
+        sink.count_scalar();
         const BondResult r = evaluate<Bending, Damping, false>(bonds.coeff(b), bonds.rest(b),
                                                                gather(p, bonds.i[b], bonds.j[b]));
         if (r.broken) return sink.breaks(b);
@@ -100,19 +113,20 @@ template <bool Bending, bool Damping, class L>
     static_assert(BondSchedule::group % W == 0);
     const std::size_t n = bonds.size();
     for (std::size_t b = g_begin * BondSchedule::group; b < g_end * BondSchedule::group; b += W) {
-        bool same = b + W <= n;
-        for (std::size_t k = 0; same && k < W; ++k)
-            same = bonds.intact[b + k] && bonds.kind[b + k] == bonds.kind[b];
-        if (!same) {
-            for (std::size_t k = b; k < std::min(n, b + W); ++k) one(k);
+        if (b + W > n) {
+            for (std::size_t k = b; k < n; ++k) one(k);
             continue;
         }
-        const BondCoefficients& c = bonds.coeff(b);
-        const BondResultOf<L> r = evaluate<Bending, Damping, false>(c, rest_in_lanes<L>(bonds, b),
-                                                                    ends_in_lanes<L>(p, bonds, b));
+        bool one_kind = true;
+        for (std::size_t k = 1; k < W; ++k) one_kind &= bonds.kind[b + k] == bonds.kind[b];
+        const BondRestOf<L> rest = rest_in_lanes<L>(bonds, b);
+        const BondResultOf<L> r =
+            evaluate<Bending, Damping, false>(scales_in_lanes<L>(bonds, b, one_kind).at(rest.s_0),
+                                              0.0, rest, ends_in_lanes<L>(p, bonds, b));
         for (std::size_t k = 0; k < W; ++k) {
+            if (!bonds.intact[b + k]) continue;
             const int lane_k = static_cast<int>(k);
-            if (r.length[lane_k] > c.s_max) {
+            if (r.length[lane_k] > bonds.coeff(b + k).s_max) {
                 sink.breaks(b + k);
                 continue;
             }
@@ -186,12 +200,17 @@ void BondPartials::prepare(std::size_t spheres, std::size_t team) {
     energy.reset(spheres);
     broken.resize(std::max<std::size_t>(team, 1));
     for (auto& b : broken) b.clear();
+    scalar.assign(broken.size(), 0);
 }
 
 void BondPartials::apply_breaks(Bonds& bonds) {
     for (auto& list : broken) {
         for (const std::uint32_t b : list) bonds.mark_broken(b);
         list.clear();
+    }
+    for (std::uint64_t& n : scalar) {
+        bonds.scalar_evaluations += n;
+        n = 0;
     }
 }
 
@@ -209,7 +228,7 @@ void accumulate_bond_forces_team(const Particles& p, const Bonds& bonds,
     BondSink sink(
         bonds, ft,
         OwnSpheres{static_cast<std::uint32_t>(first), static_cast<std::uint32_t>(last - first)},
-        out, out.broken[team.index]);
+        out, team.index);
     for (const auto& [g_begin, g_end] : runs)
         bond_groups<Bending, Damping>(p, bonds, g_begin, g_end, sink);
 }
@@ -231,6 +250,10 @@ template TermEnergy accumulate_bond_forces<false, false>(const Particles&, Bonds
 template TermEnergy accumulate_bond_forces<false, true>(const Particles&, Bonds&, ForceTorque&);
 template TermEnergy accumulate_bond_forces<true, false>(const Particles&, Bonds&, ForceTorque&);
 template TermEnergy accumulate_bond_forces<true, true>(const Particles&, Bonds&, ForceTorque&);
+
+int bond_lane_width() {
+    return in_fastest_lanes([]<class L>() FIBERDEM_LANES_LOOP { return L::width; });
+}
 
 std::unique_ptr<ForceTerm> make_bond_term(Bonds& bonds, bool bending, bool damping) {
     if (bending && damping) return std::make_unique<CohesionFiberBondTerm<true, true>>(bonds);

@@ -14,14 +14,16 @@ namespace fiberdem {
 /// What the threads of a team leave for after it: the bond energy per block of
 /// parallel_block spheres (a bond counts in the block of its lower sphere), added in block
 /// order, and per thread the bonds that broke (s > s_max), marked only after the team, so that
-/// every thread reads the same intact flags during it.
+/// every thread reads the same intact flags during it, and its count of scalar evaluations.
 struct BondPartials {
     BlockSums<TermEnergy> energy;  ///< total(): the energy, in block order
     std::vector<std::vector<std::uint32_t>> broken;
+    std::vector<std::uint64_t> scalar;  ///< per thread: bonds evaluated outside the lanes
 
     /// Before the team: zeroes the sums for `spheres` spheres and a team of `team`.
     void prepare(std::size_t spheres, std::size_t team);
-    /// After the team: marks the bonds that broke in it.
+    /// After the team: marks the bonds that broke in it and adds the scalar evaluations to
+    /// Bonds::scalar_evaluations.
     void apply_breaks(Bonds& bonds);
 };
 
@@ -39,6 +41,10 @@ void accumulate_bond_forces_team(const Particles& p, const Bonds& bonds,
 /// threads of lib/parallel.hpp (tests, one-off evaluations). Returns the energy.
 template <bool Bending, bool Damping>
 TermEnergy accumulate_bond_forces(const Particles& p, Bonds& bonds, ForceTorque& ft);
+
+/// The bonds the loop evaluates at once in lanes on this CPU (4, or 8 with AVX-512): all but the
+/// last bonds.size() % this many bonds take the lanes.
+int bond_lane_width();
 
 /// The cohesion fiber bond term for the given variant; holds (not owns) the bonds.
 std::unique_ptr<ForceTerm> make_bond_term(Bonds& bonds, bool bending, bool damping);

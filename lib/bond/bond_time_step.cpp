@@ -47,8 +47,8 @@ std::vector<TimeStepLimit> bond_time_step_limits(const Particles& p, const Bonds
         if (!bonds.intact[b]) continue;
         const auto i = bonds.i[b];
         const auto j = bonds.j[b];
-        const BondCoefficients& c = bonds.coeff(b);
-        const BondRest& r = bonds.rest(b);
+        const BondStiffness c = bonds.stiffness(b);
+        const BondRest r = bonds.rest(b);
         const double k_rot = bending ? std::max(c.k_b, c.k_tw) : 0.0;
         const double d_rot = bending ? std::max(c.d_b, c.d_tw) : 0.0;
         const bool free_i = !p.fixed[i];

@@ -10,10 +10,11 @@ BondRest rest_from_current(const BondEnds& e, double r_i, double r_j) {
     rest.a_i = e.q_i.conjugate() * n;
     rest.a_j = e.q_j.conjugate() * (-n);
     rest.q_rel0 = e.q_i.conjugate() * e.q_j;
-    rest.l_i = s_0 * r_i / (r_i + r_j);
-    rest.l_j = s_0 * r_j / (r_i + r_j);
-    rest.s_0 = s_0;
     rest.f_i = r_i / (r_i + r_j);
+    rest.f_j = r_j / (r_i + r_j);
+    rest.l_i = rest.f_i * s_0;  // as Bonds::rest composes them from the bond's s_0
+    rest.l_j = rest.f_j * s_0;
+    rest.s_0 = s_0;
     return rest;
 }
 
@@ -22,10 +23,11 @@ BondRest rest_straight(double s_0, double r_i, double r_j) {
     rest.a_i = Vec3::UnitX();
     rest.a_j = -Vec3::UnitX();
     rest.q_rel0 = Quat::Identity();
-    rest.l_i = s_0 * r_i / (r_i + r_j);
-    rest.l_j = s_0 * r_j / (r_i + r_j);
-    rest.s_0 = s_0;
     rest.f_i = r_i / (r_i + r_j);
+    rest.f_j = r_j / (r_i + r_j);
+    rest.l_i = rest.f_i * s_0;  // as Bonds::rest composes them from the bond's s_0
+    rest.l_j = rest.f_j * s_0;
+    rest.s_0 = s_0;
     return rest;
 }
 

@@ -30,10 +30,11 @@ struct BondRestOf {
                                   ///< rest); also the bond axis t that twist is measured about
     Eigen::Matrix<S, 3, 1> a_j;   ///< unit attachment direction in j's body frame (towards i)
     Eigen::Quaternion<S> q_rel0;  ///< body_i_from_body_j at rest: q_i^* q_j
-    S l_i;                        ///< lever of i: s_0 r_i / (r_i + r_j) [m]
-    S l_j;                        ///< lever of j: s_0 r_j / (r_i + r_j) [m]
+    S l_i;                        ///< lever of i: f_i s_0 [m]
+    S l_j;                        ///< lever of j: f_j s_0 [m]
     S s_0;                        ///< rest length [m]
     S f_i;  ///< r_i / (r_i + r_j): where the centre line meets the contact plane [-]
+    S f_j;  ///< r_j / (r_i + r_j) [-]
 };
 using BondRest = BondRestOf<double>;
 
@@ -71,8 +72,10 @@ using BondResult = BondResultOf<double>;
 /// once at assembly (bending = off is the seed's plain two-force model); Observe adds the
 /// output-only quantities (strain, shear force, moments), which the time loop skips. Always
 /// inlined into the bond loop, so that the result never goes through memory.
+/// k: the bond's stiffness and damping (BondScalesOf::at of its rest length); s_max: its
+/// breaking length (S = double only).
 template <bool Bending, bool Damping, bool Observe = true, class S = double>
-[[gnu::always_inline]] inline BondResultOf<S> evaluate(const BondCoefficients& c,
+[[gnu::always_inline]] inline BondResultOf<S> evaluate(const BondStiffnessOf<S>& c, double s_max,
                                                        const BondRestOf<S>& rest,
                                                        const BondEndsOf<S>& e) {
     using V = Eigen::Matrix<S, 3, 1>;
@@ -85,7 +88,7 @@ template <bool Bending, bool Damping, bool Observe = true, class S = double>
     out.length = s;
     if constexpr (scalar) {
         if constexpr (Observe) out.strain = (s - rest.s_0) / rest.s_0;
-        if (s > c.s_max) {
+        if (s > s_max) {
             out.broken = true;
             return out;
         }
@@ -107,7 +110,7 @@ template <bool Bending, bool Damping, bool Observe = true, class S = double>
     const V w = A_j - A_i;
     const S n_w = n.dot(w);
     const V s_t = w - n_w * n;
-    const V k_t_s_t = S(c.k_t) * s_t;
+    const V k_t_s_t = c.k_t * s_t;
     V force_on_j = (n_w * inv_s) * k_t_s_t;
     out.torque_on_i = A_i.cross(k_t_s_t);
     out.torque_on_j = k_t_s_t.cross(A_j);
@@ -121,7 +124,7 @@ template <bool Bending, bool Damping, bool Observe = true, class S = double>
         const S v_t = v.dot(t);
         // U_rot = 2 k_b (|v|^2 - (v.t)^2) + 2 k_tw (v.t)^2 and g = dU_rot/dv.
         const S k_b = c.k_b;
-        const S k_tw_b_v_t = S(4.0 * (c.k_tw - c.k_b)) * v_t;
+        const S k_tw_b_v_t = (S(4.0) * (c.k_tw - c.k_b)) * v_t;
         const V g = (S(4.0) * k_b) * v + k_tw_b_v_t * t;
         out.energy += S(2.0) * k_b * v.squaredNorm() + S(0.5) * k_tw_b_v_t * v_t;
         // dv = (w dtheta_j + dtheta_j x v)/2 for a rotation of j, (-w dtheta_i + dtheta_i x v)/2
@@ -175,6 +178,17 @@ template <bool Bending, bool Damping, bool Observe = true, class S = double>
         if constexpr (Observe) out.shear_force = (force_on_j - force_on_j.dot(n) * n).norm();
     }
     return out;
+}
+
+/// The same for one bond, or W bonds of one coefficient set, from the set and the rest length.
+template <bool Bending, bool Damping, bool Observe = true, class S = double>
+[[gnu::always_inline]] inline BondResultOf<S> evaluate(const BondCoefficients& c,
+                                                       const BondRestOf<S>& rest,
+                                                       const BondEndsOf<S>& e) {
+    const BondScales& k = c.scales;
+    const BondScalesOf<S> scales{S(k.Y_A), S(k.G_A), S(k.Y_I), S(k.G_J),
+                                 S(k.C_n), S(k.C_t), S(k.C_b), S(k.C_tw)};
+    return evaluate<Bending, Damping, Observe, S>(scales.at(rest.s_0), c.s_max, rest, e);
 }
 
 /// Rest state for a bond created now (keep_original_shape on): zero force and torque exactly.

@@ -1,8 +1,11 @@
 #pragma once
-// Structure-of-arrays bond state (DESIGN.md §1): the two spheres, rest state, coefficients and
-// intact flag of every bond. Coefficients are shared: bonds between spheres of the same kinds
-// point into one small table (a fiber of one material has a single entry), which keeps the hot
-// loop's working set to the rest state and the sphere indices.
+// Structure-of-arrays bond state (DESIGN.md §1): the two spheres, rest length, rest shape,
+// coefficients and intact flag of every bond. The rest length is every bond's own; the rest shape
+// and the coefficients are shared: bonds between spheres of the same material pair and radii point
+// into one small table of coefficient sets (a fiber of one material has a single entry), and the
+// bonds of straight fibers (keep_original_shape off) of one pair of radii into one rest shape.
+// That keeps the hot loop's working set to the sphere indices and the rest lengths, and the bond
+// loop's lanes (lib/bond/bond_term.cpp) take every bond, whatever its rest length.
 
 #include <atomic>
 #include <cstddef>
@@ -14,15 +17,32 @@
 
 namespace fiberdem {
 
+/// A bond's rest state apart from its rest length (BondRest without s_0 and the levers).
+struct BondShape {
+    Vec3 a_i, a_j;  ///< attachment directions in the body frames of i and j
+    Quat q_rel0;    ///< body_i_from_body_j at rest
+    double f_i;     ///< r_i / (r_i + r_j)
+    double f_j;     ///< r_j / (r_i + r_j)
+
+    bool operator==(const BondShape& o) const {
+        return a_i == o.a_i && a_j == o.a_j && q_rel0.coeffs() == o.q_rel0.coeffs() &&
+               f_i == o.f_i && f_j == o.f_j;
+    }
+};
+
 struct Bonds {
     std::vector<std::int32_t> i;
     std::vector<std::int32_t> j;
-    std::vector<std::uint32_t> rest_of;   ///< index into rests
-    std::vector<BondRest> rests;          ///< rest states (straight fibers share one)
+    std::vector<double> s_0;              ///< rest length of each bond [m]
+    std::vector<std::uint32_t> shape_of;  ///< index into shapes
+    std::vector<BondShape> shapes;        ///< rest shapes (straight fibers share one)
     std::vector<std::uint32_t> kind;      ///< index into kinds
-    std::vector<BondCoefficients> kinds;  ///< distinct coefficient sets
+    std::vector<BondCoefficients> kinds;  ///< coefficient sets, one per material pair and radii
     std::vector<std::uint8_t> intact;     ///< 0 once broken; never restored
     std::size_t broken = 0;               ///< bonds broken so far (mark_broken counts them)
+    /// Bond evaluations outside the lanes so far (the bond term counts them): the last
+    /// bonds.size() % W bonds, W the lane width, per evaluation of the term.
+    std::uint64_t scalar_evaluations = 0;
 
     /// Breaks bond b for good. Safe from several threads at once (bonds break seldom).
     void mark_broken(std::size_t b) {
@@ -37,8 +57,9 @@ struct Bonds {
     void shrink_to_fit() {
         i.shrink_to_fit();
         j.shrink_to_fit();
-        rest_of.shrink_to_fit();
-        rests.shrink_to_fit();
+        s_0.shrink_to_fit();
+        shape_of.shrink_to_fit();
+        shapes.shrink_to_fit();
         kind.shrink_to_fit();
         kinds.shrink_to_fit();
         intact.shrink_to_fit();
@@ -50,13 +71,21 @@ struct Bonds {
     }
     const BondCoefficients& coeff(std::size_t b) const { return kinds[kind[b]]; }
 
-    const BondRest& rest(std::size_t b) const { return rests[rest_of[b]]; }
+    /// Stiffness and damping of bond b (its coefficient set at its rest length).
+    BondStiffness stiffness(std::size_t b) const { return coeff(b).at(s_0[b]); }
 
-    /// Appends an intact bond. Coefficients that agree with an existing entry to 1e-12 (the
-    /// round-off of rest lengths computed from coordinates) share it. share_rest: the rest state
-    /// is a model choice, not a measured shape (keep_original_shape off), and may be shared in
-    /// the same way; a measured rest state (on) is always the bond's own, so that the bond starts
-    /// with exactly zero force.
+    /// The rest state of bond b: its shape with the levers l = f s_0 of its rest length.
+    BondRest rest(std::size_t b) const {
+        const BondShape& h = shapes[shape_of[b]];
+        const double s = s_0[b];
+        return BondRest{h.a_i, h.a_j, h.q_rel0, h.f_i * s, h.f_j * s, s, h.f_i, h.f_j};
+    }
+
+    /// Appends an intact bond with rest state r (whose levers must be f s_0, as
+    /// rest_from_current and rest_straight make them). Equal coefficient sets share one entry.
+    /// share_rest: the rest shape is a model choice, not a measured shape (keep_original_shape
+    /// off), and equal shapes may be shared in the same way; a measured rest shape (on) is always
+    /// the bond's own.
     std::size_t add(std::int32_t a, std::int32_t b, const BondRest& r, const BondCoefficients& c,
                     bool share_rest = false);
 };

@@ -109,8 +109,9 @@ struct FourBonds {
         bonds.i = {0, 1, 3, 2};
         bonds.j = {1, 2, 4, 3};
         bonds.intact = {1, 0, 1, 1};
-        bonds.rest_of.assign(4, 0);
-        bonds.rests.resize(1);
+        bonds.shape_of.assign(4, 0);
+        bonds.s_0.assign(4, 1e-3);
+        bonds.shapes.resize(1);
         bonds.kind.assign(4, 0);
         bonds.kinds.resize(1);
         observables.bond = {3, 0, 2};

@@ -204,11 +204,12 @@ TEST_CASE("simulation: a thread kicks before the barrier only blocks no other th
     for (std::size_t k = 0; k + 1 < n; ++k) {
         bonds.i.push_back(static_cast<std::int32_t>(k));
         bonds.j.push_back(static_cast<std::int32_t>(k + 1));
-        bonds.rest_of.push_back(0);
+        bonds.shape_of.push_back(0);
+        bonds.s_0.push_back(1e-3);
         bonds.kind.push_back(0);
         bonds.intact.push_back(1);
     }
-    bonds.rests.resize(1);
+    bonds.shapes.resize(1);
     bonds.kinds.resize(1);
     auto bond_term = make_bond_term(bonds, true, true);
     TeamForceTerm* b = bond_term->team_term();

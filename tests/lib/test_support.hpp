@@ -93,6 +93,7 @@ inline constexpr double s_max_ab = 1.6e-3;  // [m]
 /// One bond in a rest configuration and in a deformed, moving state derived from it.
 struct RandomBond {
     BondCoefficients c;
+    BondStiffness k;  ///< c at s_0_ab
     BondRest rest;
     BondEnds at_rest;  ///< the configuration the rest state was taken from (zero velocities)
     BondEnds ends;     ///< the deformed, moving state
@@ -106,7 +107,8 @@ inline RandomBond random_bond(Random& rng, double stretch, double turn, double s
     const BondSphere i = solid_sphere(r_a, rho_a, material_a);
     const BondSphere j = solid_sphere(r_b, rho_b, material_b);
     RandomBond b;
-    b.c = BondCoefficients::from_materials(i, j, s_0_ab, s_max_ab);
+    b.c = BondCoefficients::from_materials(i, j, s_max_ab);
+    b.k = b.c.at(s_0_ab);
     BondEnds& e = b.at_rest;
     e.x_i = rng.vector(1e-3);
     e.x_j = e.x_i + s_0_ab * rng.unit_vector();

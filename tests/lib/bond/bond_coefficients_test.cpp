@@ -33,7 +33,9 @@ TEST_CASE("bond coefficients: two different materials and unequal radii match DE
     const double s_0 = 1.25e-3;
     const double s_max = 1.6e-3;
 
-    const BondCoefficients c = BondCoefficients::from_materials(i, j, s_0, s_max);
+    const BondCoefficients set = BondCoefficients::from_materials(i, j, s_max);
+    const BondCoefficients& c = set;
+    const BondStiffness k = set.at(s_0);  // the bond's own, from the shared set
 
     // 1/Y* = (1 - nu_i^2)/Y_i + (1 - nu_j^2)/Y_j (the symmetric form, not the seed's (1 - nu_j)).
     const double Y_star = 1.0 / ((1.0 - 0.3 * 0.3) / 2.0e9 + (1.0 - 0.45 * 0.45) / 5.0e8);
@@ -71,15 +73,14 @@ TEST_CASE("bond coefficients: two different materials and unequal radii match DE
     CHECK(c.I_star == Approx(I_star).epsilon(round_off));
     CHECK(c.A == Approx(A).epsilon(round_off));
     CHECK(c.I_area == Approx(I_area).epsilon(round_off));
-    CHECK(c.k_n == Approx(k_n).epsilon(round_off));
-    CHECK(c.k_t == Approx(k_t).epsilon(round_off));
-    CHECK(c.k_b == Approx(k_b).epsilon(round_off));
-    CHECK(c.k_tw == Approx(k_tw).epsilon(round_off));
-    CHECK(c.d_n == Approx(d_n).epsilon(round_off));
-    CHECK(c.d_t == Approx(d_t).epsilon(round_off));
-    CHECK(c.d_b == Approx(d_b).epsilon(round_off));
-    CHECK(c.d_tw == Approx(d_tw).epsilon(round_off));
-    CHECK(c.s_0 == s_0);
+    CHECK(k.k_n == Approx(k_n).epsilon(round_off));
+    CHECK(k.k_t == Approx(k_t).epsilon(round_off));
+    CHECK(k.k_b == Approx(k_b).epsilon(round_off));
+    CHECK(k.k_tw == Approx(k_tw).epsilon(round_off));
+    CHECK(k.d_n == Approx(d_n).epsilon(round_off));
+    CHECK(k.d_t == Approx(d_t).epsilon(round_off));
+    CHECK(k.d_b == Approx(d_b).epsilon(round_off));
+    CHECK(k.d_tw == Approx(d_tw).epsilon(round_off));
     CHECK(c.s_max == s_max);
 }
 
@@ -89,8 +90,8 @@ TEST_CASE("bond coefficients: swapping i and j gives the same coefficients",
     const FiberMaterial mat_j{5.0e8, 0.45, 0.4, 0.3};
     const BondSphere i{0.5e-3, 6.3e-7, 6.3e-14, mat_i};
     const BondSphere j{0.8e-3, 1.9e-6, 4.9e-13, mat_j};
-    const BondCoefficients a = BondCoefficients::from_materials(i, j, 1.25e-3, 1.6e-3);
-    const BondCoefficients b = BondCoefficients::from_materials(j, i, 1.25e-3, 1.6e-3);
+    const BondCoefficients a = BondCoefficients::from_materials(i, j, 1.6e-3);
+    const BondCoefficients b = BondCoefficients::from_materials(j, i, 1.6e-3);
     // Every formula is a sum or product of one term per sphere; IEEE addition and multiplication
     // are commutative, so the swapped coefficients are equal bit for bit.
     CHECK(a.Y_star == b.Y_star);
@@ -100,29 +101,29 @@ TEST_CASE("bond coefficients: swapping i and j gives the same coefficients",
     CHECK(a.I_star == b.I_star);
     CHECK(a.A == b.A);
     CHECK(a.I_area == b.I_area);
-    CHECK(a.k_n == b.k_n);
-    CHECK(a.k_t == b.k_t);
-    CHECK(a.k_b == b.k_b);
-    CHECK(a.k_tw == b.k_tw);
-    CHECK(a.d_n == b.d_n);
-    CHECK(a.d_t == b.d_t);
-    CHECK(a.d_b == b.d_b);
-    CHECK(a.d_tw == b.d_tw);
+    CHECK(a.at(1.25e-3).k_n == b.at(1.25e-3).k_n);
+    CHECK(a.at(1.25e-3).k_t == b.at(1.25e-3).k_t);
+    CHECK(a.at(1.25e-3).k_b == b.at(1.25e-3).k_b);
+    CHECK(a.at(1.25e-3).k_tw == b.at(1.25e-3).k_tw);
+    CHECK(a.at(1.25e-3).d_n == b.at(1.25e-3).d_n);
+    CHECK(a.at(1.25e-3).d_t == b.at(1.25e-3).d_t);
+    CHECK(a.at(1.25e-3).d_b == b.at(1.25e-3).d_b);
+    CHECK(a.at(1.25e-3).d_tw == b.at(1.25e-3).d_tw);
 }
 
 TEST_CASE("bond coefficients: equal materials give Y* = Y / (2 (1 - nu^2)) and r* = r / 2",
           "[bond][coefficients]") {
     const FiberMaterial m{1.0e7, 0.25, 0.0, 0.0};
     const BondSphere s{1.0e-3, 4.0e-6, 1.6e-12, m};
-    const BondCoefficients c = BondCoefficients::from_materials(s, s, 2.0e-3, 3.0e-3);
+    const BondCoefficients c = BondCoefficients::from_materials(s, s, 3.0e-3);
     CHECK(c.Y_star == Approx(1.0e7 / (2.0 * (1.0 - 0.0625))).epsilon(round_off));
     CHECK(c.G_star == Approx(1.0e7 / (4.0 * 1.75 * 1.25)).epsilon(round_off));
     CHECK(c.r_star == Approx(0.5e-3).epsilon(round_off));
     CHECK(c.m_star == Approx(2.0e-6).epsilon(round_off));
     CHECK(c.I_star == Approx(0.8e-12).epsilon(round_off));
     // Zero damping ratios give zero dashpots.
-    CHECK(c.d_n == 0.0);
-    CHECK(c.d_t == 0.0);
-    CHECK(c.d_b == 0.0);
-    CHECK(c.d_tw == 0.0);
+    CHECK(c.at(2.0e-3).d_n == 0.0);
+    CHECK(c.at(2.0e-3).d_t == 0.0);
+    CHECK(c.at(2.0e-3).d_b == 0.0);
+    CHECK(c.at(2.0e-3).d_tw == 0.0);
 }

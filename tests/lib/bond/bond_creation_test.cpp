@@ -48,21 +48,21 @@ TEST_CASE("bond creation: consecutive spheres are bonded with zero force when ke
         CHECK(bonds.i[b] == static_cast<std::int32_t>(b));
         CHECK(bonds.j[b] == static_cast<std::int32_t>(b + 1));
         const double s_0 = (helix_points[b + 1] - helix_points[b]).norm();
-        CHECK(bonds.coeff(b).s_0 == Approx(s_0).epsilon(round_off));
+        CHECK(bonds.s_0[b] == Approx(s_0).epsilon(round_off));
         CHECK(bonds.coeff(b).s_max == 1.5e-3);
         // Coefficients from the two spheres' own materials.
         const BondSphere si{r, p.mass[b], p.inertia[b], materials[b % 2]};
         const BondSphere sj{r, p.mass[b + 1], p.inertia[b + 1], materials[(b + 1) % 2]};
-        const BondCoefficients c = BondCoefficients::from_materials(si, sj, s_0, 1.5e-3);
-        CHECK(bonds.coeff(b).k_n == Approx(c.k_n).epsilon(round_off));
-        CHECK(bonds.coeff(b).d_t == Approx(c.d_t).epsilon(round_off));
+        const BondCoefficients c = BondCoefficients::from_materials(si, sj, 1.5e-3);
+        CHECK(bonds.stiffness(b).k_n == Approx(c.at(s_0).k_n).epsilon(round_off));
+        CHECK(bonds.stiffness(b).d_t == Approx(c.at(s_0).d_t).epsilon(round_off));
     }
 
     ForceTorque ft;
     ft.reset(p.size());
     const TermEnergy e = accumulate_bond_forces<true, true>(p, bonds, ft);
-    const double k_n = bonds.coeff(0).k_n;
-    const double k_b = bonds.coeff(0).k_b;
+    const double k_n = bonds.stiffness(0).k_n;
+    const double k_b = bonds.stiffness(0).k_b;
     for (std::size_t k = 0; k < p.size(); ++k) {
         INFO("sphere " << k);
         CHECK(ft.force[k].norm() <= round_off * k_n * 1e-3);
@@ -82,7 +82,8 @@ TEST_CASE("bond creation: without keeping the shape a straight fiber is at rest"
     Bonds bonds;
     REQUIRE_FALSE(create_fiber_bonds(p, materials, {0, p.size(), false, 1.5e-3, false}, bonds));
     REQUIRE(bonds.size() == 5);
-    for (const BondRest& rest : bonds.rests) {
+    REQUIRE(bonds.shapes.size() == 1);  // one straight shape for the fiber's equal spheres
+    for (const BondShape& rest : bonds.shapes) {
         CHECK(rest.a_i == Vec3::UnitX());
         CHECK(rest.a_j == -Vec3::UnitX());
         CHECK(rest.q_rel0.isApprox(Quat::Identity()));
@@ -91,8 +92,8 @@ TEST_CASE("bond creation: without keeping the shape a straight fiber is at rest"
     ft.reset(p.size());
     accumulate_bond_forces<true, true>(p, bonds, ft);
     for (std::size_t k = 0; k < p.size(); ++k) {
-        CHECK(ft.force[k].norm() <= round_off * bonds.coeff(0).k_n * 1e-3);
-        CHECK(ft.torque[k].norm() <= round_off * bonds.coeff(0).k_b);
+        CHECK(ft.force[k].norm() <= round_off * bonds.stiffness(0).k_n * 1e-3);
+        CHECK(ft.torque[k].norm() <= round_off * bonds.stiffness(0).k_b);
     }
 }
 

@@ -95,13 +95,14 @@ double axial_pair_error(double D, int steps_per_period) {
     Particles p = chain({Vec3::Zero(), Vec3(s_0, 0.0, 0.0)}, 0.5e-3, 1000.0);
     Bonds bonds;
     REQUIRE_FALSE(create_fiber_bonds(p, {m}, {0, 2, false, 1.5 * s_0, true}, bonds));
-    const BondCoefficients& c = bonds.coeff(0);
+    const BondStiffness c = bonds.stiffness(0);
+    const double m_star = bonds.coeff(0).m_star;
 
     // The relative coordinate u = s - s_0 obeys m* u'' = -k_n u - d_n u' with
     // d_n = 2 D sqrt(k_n m*): a damped oscillator with omega_0 = sqrt(k_n / m*) and damping ratio
     // D exactly. Motion stays on the axis, so shear, bending and twist never enter.
-    const double omega_0 = std::sqrt(c.k_n / c.m_star);
-    REQUIRE(c.d_n / (2.0 * std::sqrt(c.k_n * c.m_star)) == Approx(D).epsilon(1e-14));
+    const double omega_0 = std::sqrt(c.k_n / m_star);
+    REQUIRE(c.d_n / (2.0 * std::sqrt(c.k_n * m_star)) == Approx(D).epsilon(1e-14));
     const double T = 2.0 * pi / omega_0;
     const double dt = T / steps_per_period;
     const double u_0 = 0.01 * s_0;
@@ -267,7 +268,7 @@ TEST_CASE("bond dynamics: an arc with keep_original_shape stays exactly as inser
     const double dt = 0.5 * estimated_dt(a.p, a.bonds, true);
     // The fiber starts with zero energy, so round-off (1e-35 J here) would count as energy
     // created; a strain of 1e-6 in one bond stores 1e-12 k_n s_0^2 / 2, far above round-off.
-    const double energy_floor = 1e-12 * a.bonds.coeff(0).k_n * arc_spacing * arc_spacing;
+    const double energy_floor = 1e-12 * a.bonds.stiffness(0).k_n * arc_spacing * arc_spacing;
     Simulation sim(a.p, bond_terms(a.bonds, true, true), dt, energy_floor);
     double moved = 0.0;
     while (sim.time() < 0.1) {

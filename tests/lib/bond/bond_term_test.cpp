@@ -113,7 +113,8 @@ TEST_CASE("bond term: the storage order of the bonds changes nothing", "[bond][t
     Bonds reversed = f.bonds;
     std::reverse(reversed.i.begin(), reversed.i.end());
     std::reverse(reversed.j.begin(), reversed.j.end());
-    std::reverse(reversed.rest_of.begin(), reversed.rest_of.end());
+    std::reverse(reversed.s_0.begin(), reversed.s_0.end());
+    std::reverse(reversed.shape_of.begin(), reversed.shape_of.end());
     std::reverse(reversed.kind.begin(), reversed.kind.end());
     ForceTorque ft_r;
     ft_r.reset(f.p.size());
@@ -176,7 +177,7 @@ TEST_CASE("bond term: a bond pulled beyond s_max breaks for good and exerts noth
     ft.reset(p.size());
     accumulate_bond_forces<true, true>(p, bonds, ft);
     CHECK(bonds.intact[0] == 1);
-    CHECK(ft.force[1].x() == Approx(-bonds.coeff(0).k_n * 0.19e-3).epsilon(1e-10));
+    CHECK(ft.force[1].x() == Approx(-bonds.stiffness(0).k_n * 0.19e-3).epsilon(1e-10));
 
     // Beyond s_max: broken, no force.
     p.position[1] = Vec3(1.21e-3, 0.0, 0.0);
@@ -209,8 +210,8 @@ TEST_CASE("bond term: observed bond quantities are those of evaluate", "[bond][t
     REQUIRE(o.bond.size() == 2);
     CHECK(o.strain[0] == Approx(0.0).margin(1e-14));
     CHECK(o.strain[1] == Approx(0.01).epsilon(1e-10));
-    CHECK(o.normal_force[1] == Approx(-bonds.coeff(1).k_n * 0.01e-3).epsilon(1e-10));
-    CHECK(o.energy[1] == Approx(0.5 * bonds.coeff(1).k_n * 1e-10).epsilon(1e-8));
+    CHECK(o.normal_force[1] == Approx(-bonds.stiffness(1).k_n * 0.01e-3).epsilon(1e-10));
+    CHECK(o.energy[1] == Approx(0.5 * bonds.stiffness(1).k_n * 1e-10).epsilon(1e-8));
 }
 
 namespace {

@@ -78,7 +78,7 @@ Pair undamped_pair(Random& rng) {
 /// M^-1/2 K M^-1/2, K = -d(forces, torques)/d(x, theta) by central differences.
 double exact_omega_max(const Pair& a) {
     const BondCoefficients& c = a.bonds.coeff(0);
-    const BondRest& rest = a.bonds.rest(0);
+    const BondRest rest = a.bonds.rest(0);
     const Particles& p = a.p;
     const BondEnds e{p.position[0], p.position[1], Vec3::Zero(),     Vec3::Zero(),
                      Vec3::Zero(),  Vec3::Zero(),  p.orientation[0], p.orientation[1]};
@@ -86,7 +86,7 @@ double exact_omega_max(const Pair& a) {
     Vec12 inv_sqrt_mass;
     for (int k = 0; k < 12; ++k) {
         const bool rotation = (k / 3) % 2 == 1;
-        const double h = rotation ? fd_step : fd_step * c.s_0;
+        const double h = rotation ? fd_step : fd_step * rest.s_0;
         K.col(k) = -(generalized_force(c, rest, e, k, h) - generalized_force(c, rest, e, k, -h)) /
                    (2.0 * h);
         const int sphere = k / 6;

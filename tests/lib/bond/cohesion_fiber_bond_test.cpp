@@ -63,7 +63,7 @@ template <bool Bending>
 Vec12 numerical_force(const BondCoefficients& c, const BondRest& rest, const BondEnds& e) {
     Vec12 g;
     for (int k = 0; k < 12; ++k) {
-        const double h = (k / 3) % 2 == 0 ? fd_step * c.s_0 : fd_step;
+        const double h = (k / 3) % 2 == 0 ? fd_step * rest.s_0 : fd_step;
         const double U_plus = evaluate<Bending, false>(c, rest, moved(e, k, h)).energy;
         const double U_minus = evaluate<Bending, false>(c, rest, moved(e, k, -h)).energy;
         g[k] = -(U_plus - U_minus) / (2.0 * h);
@@ -86,13 +86,15 @@ BondEnds rotated(const Quat& Q, const BondEnds& e) {
 /// A straight pair along world x with identity orientations, rest taken there.
 struct AxialPair {
     BondCoefficients c;
+    BondStiffness k;  ///< c at s_0_ab
     BondRest rest;
     BondEnds ends;
 };
 
 AxialPair axial_pair() {
     AxialPair p;
-    p.c = BondCoefficients::from_materials(sphere_a(), sphere_b(), s_0_ab, s_max_ab);
+    p.c = BondCoefficients::from_materials(sphere_a(), sphere_b(), s_max_ab);
+    p.k = p.c.at(s_0_ab);
     p.ends = BondEnds{Vec3::Zero(), s_0_ab * Vec3::UnitX(), Vec3::Zero(),     Vec3::Zero(),
                       Vec3::Zero(), Vec3::Zero(),           Quat::Identity(), Quat::Identity()};
     p.rest = rest_from_current(p.ends, r_a, r_b);
@@ -113,14 +115,14 @@ TEST_CASE("cohesion fiber bond: axial stretch and approach give F_n = k_n (s_0 -
     p.ends.v_j = 0.02 * Vec3::UnitX();  // v_n = 0.02 - (-0.01) = 0.03 m/s
 
     const BondResult r = evaluate<true, true>(p.c, p.rest, p.ends);
-    const double F_n = p.c.k_n * (s_0 - s) - p.c.d_n * 0.03;
-    const double force_scale = p.c.k_n * s_0;
+    const double F_n = p.k.k_n * (s_0 - s) - p.k.d_n * 0.03;
+    const double force_scale = p.k.k_n * s_0;
     CHECK(r.normal_force == Approx(F_n).epsilon(round_off));
     CHECK((r.force_on_j - F_n * Vec3::UnitX()).norm() <= round_off * force_scale);
     CHECK(r.torque_on_i.norm() <= round_off * force_scale * s_0);
     CHECK(r.torque_on_j.norm() <= round_off * force_scale * s_0);
-    CHECK(r.energy == Approx(0.5 * p.c.k_n * (0.01 * s_0) * (0.01 * s_0)).epsilon(1e-10));
-    CHECK(r.dissipation == Approx(p.c.d_n * 0.03 * 0.03).epsilon(round_off));
+    CHECK(r.energy == Approx(0.5 * p.k.k_n * (0.01 * s_0) * (0.01 * s_0)).epsilon(1e-10));
+    CHECK(r.dissipation == Approx(p.k.d_n * 0.03 * 0.03).epsilon(round_off));
     CHECK(r.strain == Approx(0.01).epsilon(1e-12));
     CHECK(r.shear_force <= round_off * force_scale);
     CHECK_FALSE(r.broken);
@@ -140,14 +142,14 @@ TEST_CASE("cohesion fiber bond: a sideways shift delta of j gives the shear spri
     const double s = std::sqrt(s_0 * s_0 + delta * delta);
     const Vec3 n(s_0 / s, delta / s, 0.0);
     const Vec3 s_t = s_0 / (s * s) * Vec3(-delta * delta, s_0 * delta, 0.0);
-    const Vec3 force_on_j = p.c.k_n * (s_0 - s) * n - (s_0 * s_0) / (s * s) * p.c.k_t * s_t;
+    const Vec3 force_on_j = p.k.k_n * (s_0 - s) * n - (s_0 * s_0) / (s * s) * p.k.k_t * s_t;
     const double l_i = s_0 * r_a / (r_a + r_b);
     const double l_j = s_0 * r_b / (r_a + r_b);
     // tau_i = A_i x k_t s_t, tau_j = -A_j x k_t s_t with A_i = l_i x, A_j = -l_j x.
-    const Vec3 torque_on_i = l_i * p.c.k_t * s_t.y() * Vec3::UnitZ();
-    const Vec3 torque_on_j = l_j * p.c.k_t * s_t.y() * Vec3::UnitZ();
-    const double energy = 0.5 * p.c.k_n * (s - s_0) * (s - s_0) +
-                          0.5 * p.c.k_t * (s_0 * delta / s) * (s_0 * delta / s);
+    const Vec3 torque_on_i = l_i * p.k.k_t * s_t.y() * Vec3::UnitZ();
+    const Vec3 torque_on_j = l_j * p.k.k_t * s_t.y() * Vec3::UnitZ();
+    const double energy = 0.5 * p.k.k_n * (s - s_0) * (s - s_0) +
+                          0.5 * p.k.k_t * (s_0 * delta / s) * (s_0 * delta / s);
 
     const double force_scale = force_on_j.norm();
     CHECK((r.force_on_j - force_on_j).norm() <= 1e-10 * force_scale);
@@ -156,7 +158,7 @@ TEST_CASE("cohesion fiber bond: a sideways shift delta of j gives the shear spri
     CHECK(r.energy == Approx(energy).epsilon(1e-10));
     // For small delta this is the seed's F_t = -k_t s_t: the force on j is -k_t delta y to
     // first order (the O(delta^2) terms are 2e-2 relative here).
-    CHECK(r.force_on_j.y() == Approx(-p.c.k_t * delta).epsilon(0.03));
+    CHECK(r.force_on_j.y() == Approx(-p.k.k_t * delta).epsilon(0.03));
 }
 
 TEST_CASE("cohesion fiber bond: bending j by phi about a transverse axis gives k_b sin(phi)",
@@ -168,10 +170,10 @@ TEST_CASE("cohesion fiber bond: bending j by phi about a transverse axis gives k
     const BondResult with = evaluate<true, false>(p.c, p.rest, p.ends);
     const BondResult without = evaluate<false, false>(p.c, p.rest, p.ends);
     // U_bend = 2 k_b |v|^2 with |v| = sin(phi/2): dU/dphi = k_b sin(phi).
-    const double M = p.c.k_b * std::sin(phi);
+    const double M = p.k.k_b * std::sin(phi);
     CHECK(with.energy - without.energy ==
-          Approx(2.0 * p.c.k_b * std::sin(phi / 2) * std::sin(phi / 2)).epsilon(1e-12));
-    CHECK((with.force_on_j - without.force_on_j).norm() <= round_off * p.c.k_n * s_0_ab);
+          Approx(2.0 * p.k.k_b * std::sin(phi / 2) * std::sin(phi / 2)).epsilon(1e-12));
+    CHECK((with.force_on_j - without.force_on_j).norm() <= round_off * p.k.k_n * s_0_ab);
     CHECK((with.torque_on_j - without.torque_on_j - (-M * Vec3::UnitZ())).norm() <= 1e-12 * M);
     CHECK((with.torque_on_i - without.torque_on_i - (M * Vec3::UnitZ())).norm() <= 1e-12 * M);
     CHECK(with.bending_moment == Approx(M).epsilon(1e-12));
@@ -184,20 +186,20 @@ TEST_CASE("cohesion fiber bond: twisting j by phi about the axis gives k_tw sin(
     const double phi = 0.4;
     p.ends.q_j = Quat(Eigen::AngleAxisd(phi, Vec3::UnitX()));
     const BondResult r = evaluate<true, false>(p.c, p.rest, p.ends);
-    const double M = p.c.k_tw * std::sin(phi);
+    const double M = p.k.k_tw * std::sin(phi);
     // A_j lies on the axis, so a twist moves no material point: no force, only the twist moment.
-    CHECK(r.force_on_j.norm() <= round_off * p.c.k_n * s_0_ab);
+    CHECK(r.force_on_j.norm() <= round_off * p.k.k_n * s_0_ab);
     CHECK((r.torque_on_j - (-M * Vec3::UnitX())).norm() <= 1e-12 * M);
     CHECK((r.torque_on_i - (M * Vec3::UnitX())).norm() <= 1e-12 * M);
     CHECK(r.energy ==
-          Approx(2.0 * p.c.k_tw * std::sin(phi / 2) * std::sin(phi / 2)).epsilon(1e-12));
+          Approx(2.0 * p.k.k_tw * std::sin(phi / 2) * std::sin(phi / 2)).epsilon(1e-12));
     CHECK(r.twist_moment == Approx(-M).epsilon(1e-12));
     CHECK(r.bending_moment <= 1e-12 * M);
 
     // bending = off is the seed's two-force model: a twist costs nothing.
     const BondResult plain = evaluate<false, false>(p.c, p.rest, p.ends);
-    CHECK(plain.energy <= round_off * p.c.k_tw);
-    CHECK(plain.torque_on_j.norm() <= round_off * p.c.k_tw);
+    CHECK(plain.energy <= round_off * p.k.k_tw);
+    CHECK(plain.torque_on_j.norm() <= round_off * p.k.k_tw);
 }
 
 // --- zero force at creation ---
@@ -211,15 +213,15 @@ TEST_CASE("cohesion fiber bond: keep_original_shape on gives zero force and torq
                          Vec3::Zero(), Vec3::Zero(), rng.rotation(), rng.rotation()};
         const double s_0 = (x[k + 1] - x[k]).norm();
         const BondCoefficients c =
-            BondCoefficients::from_materials(sphere_a(), sphere_b(), s_0, 1.5 * s_0);
+            BondCoefficients::from_materials(sphere_a(), sphere_b(), 1.5 * s_0);
         const BondRest rest = rest_from_current(e, r_a, r_b);
         const BondResult r = evaluate<true, true>(c, rest, e);
         INFO("bond " << k);
         // Scales: the force at 100 % strain, the bending moment at 1 rad.
-        CHECK(r.force_on_j.norm() <= round_off * c.k_n * s_0);
-        CHECK(r.torque_on_i.norm() <= round_off * c.k_b);
-        CHECK(r.torque_on_j.norm() <= round_off * c.k_b);
-        CHECK(r.energy <= round_off * round_off * c.k_n * s_0 * s_0);
+        CHECK(r.force_on_j.norm() <= round_off * c.at(s_0).k_n * s_0);
+        CHECK(r.torque_on_i.norm() <= round_off * c.at(s_0).k_b);
+        CHECK(r.torque_on_j.norm() <= round_off * c.at(s_0).k_b);
+        CHECK(r.energy <= round_off * round_off * c.at(s_0).k_n * s_0 * s_0);
         CHECK(rest.l_i == Approx(s_0 * r_a / (r_a + r_b)).epsilon(round_off));
         CHECK(rest.l_j == Approx(s_0 * r_b / (r_a + r_b)).epsilon(round_off));
     }
@@ -247,13 +249,13 @@ TEST_CASE("cohesion fiber bond: keep_original_shape off gives zero force on a st
                          q,
                          q};
         const BondCoefficients c =
-            BondCoefficients::from_materials(sphere_a(), sphere_b(), s_0, 1.5 * s_0);
+            BondCoefficients::from_materials(sphere_a(), sphere_b(), 1.5 * s_0);
         const BondResult r = evaluate<true, true>(c, rest_straight(s_0, r_a, r_b), e);
         INFO("bond " << k);
-        CHECK(r.force_on_j.norm() <= round_off * c.k_n * s_0);
-        CHECK(r.torque_on_i.norm() <= round_off * c.k_b);
-        CHECK(r.torque_on_j.norm() <= round_off * c.k_b);
-        CHECK(r.energy <= round_off * round_off * c.k_n * s_0 * s_0);
+        CHECK(r.force_on_j.norm() <= round_off * c.at(s_0).k_n * s_0);
+        CHECK(r.torque_on_i.norm() <= round_off * c.at(s_0).k_b);
+        CHECK(r.torque_on_j.norm() <= round_off * c.at(s_0).k_b);
+        CHECK(r.energy <= round_off * round_off * c.at(s_0).k_n * s_0 * s_0);
     }
 }
 
@@ -348,7 +350,7 @@ TEST_CASE("cohesion fiber bond: swapping i and j gives the same physics",
         // configuration, its coefficients from the swapped materials.
         const BondRest rest_swapped = rest_from_current(swapped(b.at_rest), r_b, r_a);
         const BondCoefficients c_swapped =
-            BondCoefficients::from_materials(sphere_b(), sphere_a(), s_0_ab, s_max_ab);
+            BondCoefficients::from_materials(sphere_b(), sphere_a(), s_max_ab);
 
         const BondResult r = evaluate<true, true>(b.c, b.rest, b.ends);
         const BondResult rs = evaluate<true, true>(c_swapped, rest_swapped, swapped(b.ends));
@@ -419,8 +421,8 @@ void check_damping_vanishes_for_rigid_motion(std::uint64_t seed) {
         const BondResult elastic = evaluate<Bending, false>(b.c, b.rest, b.ends);
         // Scale: the dashpot forces and moments at the speeds involved.
         const double speed = V.norm() + Omega.norm() * (b.ends.x_i.norm() + b.ends.x_j.norm());
-        const double force_scale = (b.c.d_n + b.c.d_t) * speed;
-        const double torque_scale = force_scale * s_0_ab + (b.c.d_b + b.c.d_tw) * Omega.norm();
+        const double force_scale = (b.k.d_n + b.k.d_t) * speed;
+        const double torque_scale = force_scale * s_0_ab + (b.k.d_b + b.k.d_tw) * Omega.norm();
         INFO("state " << state);
         CHECK((damped.force_on_j - elastic.force_on_j).norm() <= round_off * force_scale);
         CHECK((damped.torque_on_i - elastic.torque_on_i).norm() <= round_off * torque_scale);
@@ -452,7 +454,7 @@ TEST_CASE("cohesion fiber bond: beyond s_max the bond is broken and exerts nothi
     p.ends.x_j = (1.0 - 1e-12) * s_max_ab * Vec3::UnitX();
     const BondResult holding = evaluate<true, true>(p.c, p.rest, p.ends);
     CHECK_FALSE(holding.broken);
-    CHECK(holding.force_on_j.norm() > 0.1 * p.c.k_n * (s_max_ab - s_0_ab));
+    CHECK(holding.force_on_j.norm() > 0.1 * p.k.k_n * (s_max_ab - s_0_ab));
 
     p.ends.x_j = (1.0 + 1e-12) * s_max_ab * Vec3::UnitX();
     const BondResult broken = evaluate<true, true>(p.c, p.rest, p.ends);

@@ -301,8 +301,9 @@ TEST_CASE("neighbour list: the cell-list build finds exactly the brute-force pai
         bonds.j.push_back(k + 1);
         bonds.intact.push_back(1);
     }
-    bonds.rest_of.assign(bonds.i.size(), 0);
-    bonds.rests.resize(1);
+    bonds.shape_of.assign(bonds.i.size(), 0);
+    bonds.s_0.assign(bonds.i.size(), 1e-3);
+    bonds.shapes.resize(1);
     bonds.kind.assign(bonds.i.size(), 0);
     bonds.kinds.resize(1);
     const double skin = 0.4e-3;
