@@ -87,10 +87,10 @@ def tail(path, lines=15):
     return "\n".join("    " + l for l in text[-lines:])
 
 
-def run_checked(what, cmd, rundir, env=None):
+def run_checked(what, cmd, rundir, env=None, cwd=None):
     rundir.mkdir(parents=True, exist_ok=True)
     so, se = rundir / "stdout.txt", rundir / "stderr.txt"
-    code, rss = spawn(cmd, so, se, env=env)
+    code, rss = spawn(cmd, so, se, env=env, cwd=cwd)
     if code != 0:
         raise BenchError(f"{what} failed ({describe_exit(code)}):\n  {' '.join(map(str, cmd))}\n"
                          f"  last lines of {se}:\n{tail(se)}\n  last lines of {so}:\n{tail(so)}")
@@ -234,6 +234,9 @@ def parse_run_json(info, rss_kib):
         "bonds_start": info.get("bonds"),
         "sphere_steps_per_s": perf.get("sphere_steps_per_s", timings.get("sphere_steps_per_s")),
         "bond_updates": perf.get("bond_updates"),
+        "bond_scalar_evaluations": perf.get("bond_scalar_evaluations"),
+        "bond_lane_width": perf.get("bond_lane_width"),
+        "outputs": info.get("outputs"),
         "contact_updates": perf.get("contact_updates"),
         "wall_contact_updates": perf.get("wall_contact_updates"),
         "contacts_end": perf.get("contacts_end"),
@@ -265,6 +268,9 @@ def find_lammps(want, notes):
     return lmp
 
 
+LAMMPS_DECKS = {"bead-spring": "in.fiber_pile", "fair": "in.fiber_pile_fair"}
+
+
 class Lammps:
     def __init__(self, path):
         self.path = path
@@ -279,11 +285,15 @@ class Lammps:
         return median([run_checked("lmp on an empty input", cmd, d, env=self.env)
                        for _ in range(3)])
 
-    def run(self, data_file, rundir, steps):
+    def run(self, data_file, rundir, steps, deck="bead-spring", every=0):
+        """deck: a key of LAMMPS_DECKS; every > 0: the fair deck dumps the atoms every so many
+        steps."""
         screen = rundir / "screen.txt"
-        cmd = [self.path, "-in", str(self.input), "-var", "data", str(data_file), "-var", "steps",
-               str(steps), "-log", "none", "-echo", "none", "-screen", str(screen)]
-        rss = run_checked(f"LAMMPS {rundir.name}", cmd, rundir, env=self.env)
+        cmd = [self.path, "-in", str(BENCH / "lammps" / LAMMPS_DECKS[deck]), "-var", "data",
+               str(data_file), "-var", "steps", str(steps), "-log", "none", "-echo", "none",
+               "-screen", str(screen)] + (["-var", "every", str(every)] if every else [])
+        # The output variant's dumps go to the run's folder.
+        rss = run_checked(f"LAMMPS {rundir.name}", cmd, rundir, env=self.env, cwd=rundir)
         text = screen.read_text(errors="replace")
         m = LAMMPS_LOOP.search(text)
         if not m:
@@ -437,9 +447,10 @@ class Bench:
             f"peak RSS {r['peak_rss_kib'] / 1024:.1f} MiB")
         return r
 
-    def lammps_run(self, section, label, data_file, steps, rep, extra=None):
-        rundir = self.work / "runs" / section / (label.replace(" ", "_") + "_lammps")
-        r = self.lmp.run(data_file, rundir, steps)
+    def lammps_run(self, section, label, data_file, steps, rep, extra=None, deck="bead-spring",
+                   every=0):
+        rundir = self.work / "runs" / section / (label.replace(" ", "_") + f"_lammps_{deck}")
+        r = self.lmp.run(data_file, rundir, steps, deck, every)
         r.update({"section": section, "program": "lammps", "case": label, "rep": rep,
                   "threads_requested": 1, **(extra or {})})
         self.check_run(r, rundir)
@@ -468,18 +479,23 @@ class Bench:
                         self.fiberdem_run("main", f"{scene} {size_name(size)}", dirs[scene] / "scene.toml",
                                           a.steps, t, rep, {"scene": scene, "size": size_name(size)})
                     if scene == "fiber_pile" and self.lmp:
-                        self.lammps_run("main", f"{scene} {size_name(size)}", dirs[scene] / "data.fiber_pile",
-                                        a.steps, rep, {"scene": scene, "size": size_name(size)})
+                        for deck in LAMMPS_DECKS:
+                            self.lammps_run("main", f"{scene} {size_name(size)}",
+                                            dirs[scene] / "data.fiber_pile", a.steps, rep,
+                                            {"scene": scene, "size": size_name(size), "deck": deck},
+                                            deck)
 
     def medians(self, section):
         """One summary per (case, program, threads): the median of every number over the repeats."""
         groups = {}
         for r in self.runs:
             if r["section"] == section:
-                groups.setdefault((r["case"], r["program"], r["threads_requested"]), []).append(r)
+                key = (r["case"], r["program"], r["threads_requested"], r.get("deck"))
+                groups.setdefault(key, []).append(r)
         out = []
-        for (case, program, threads), rs in groups.items():
+        for (case, program, threads, deck), rs in groups.items():
             s = {"case": case, "program": program, "threads_requested": threads, "repeats": len(rs),
+                 "deck": deck, "output_every": rs[0].get("output_every"),
                  "scene": rs[0].get("scene"), "size": rs[0].get("size"), "variant": rs[0].get("variant"),
                  "reference": rs[0].get("reference"), "pipeline": rs[0]["pipeline"]}
             for k in ("threads", "steps", "spheres", "bonds", "bonds_start"):
@@ -490,6 +506,10 @@ class Bench:
             s["sphere_steps_per_s"] = s["spheres"] * s["steps"] / s["loop_s"]
             s["loop_s_by_rep"] = {r.get("rep"): r["loop_s"] for r in rs}
             s["ns_per_bond_update"] = median([ns_per(r, "bonds", "bond_updates") for r in rs])
+            # The share of the bond evaluations that took the scalar kernel (issue 18).
+            s["scalar_share"] = median([r["bond_scalar_evaluations"] / r["bond_updates"]
+                                        if r.get("bond_scalar_evaluations") is not None
+                                        and r.get("bond_updates") else None for r in rs])
             s["ns_per_contact"] = median([ns_per(r, "contacts", "contact_updates") for r in rs])
             s["profile_share"] = {t: median([share(r, t) for r in rs]) for t in PROFILE_TERMS}
             if not any(v is not None for v in s["profile_share"].values()):
@@ -537,17 +557,20 @@ def thread_label(s):
 
 
 def main_tables(summ, base_fd, base_lmp):
-    by = {(s["case"], s["program"], s["threads_requested"]): s for s in summ}
+    by = {(s["case"], s["program"], s["threads_requested"], s.get("deck")): s for s in summ}
     rows = []
     header = ["scene", "spheres", "bonds", "steps", "threads", "loop s", "sphere-steps/s",
               "ns/bond update", "ns/contact", "contacts/sphere", "nbr rebuilds", "RSS B/sphere",
-              "speed-up vs 1T", "ratio to LAMMPS"]
+              "speed-up vs 1T", "ratio to LAMMPS (fair)", "ratio to LAMMPS (bead-spring)"]
     for s in summ:
-        lmp = by.get((s["case"], "lammps", 1))
-        one = by.get((s["case"], "fiberdem", 1))
+        lmp = by.get((s["case"], "lammps", 1, "fair"))
+        old = by.get((s["case"], "lammps", 1, "bead-spring"))
+        one = by.get((s["case"], "fiberdem", 1, None))
         if s["program"] == "lammps":
-            name, base = f"{s['scene']} (LAMMPS)", base_lmp
-            speedup, ratio = "-", "1.00"
+            name, base = f"{s['scene']} (LAMMPS, {s['deck']} deck)", base_lmp
+            speedup = "-"
+            ratio = "1.00" if s["deck"] == "fair" else "-"
+            ratio_old = "1.00" if s["deck"] == "bead-spring" else "-"
         else:
             name, base = s["scene"], base_fd
             t = s["threads_requested"]
@@ -558,15 +581,18 @@ def main_tables(summ, base_fd, base_lmp):
                        if one is not None and t not in (None, 1) else "-")
             ratio = (fmt(paired_ratio(lmp, s), "f2")
                      if lmp is not None and s["scene"] == "fiber_pile" else "-")
+            ratio_old = (fmt(paired_ratio(old, s), "f2")
+                         if old is not None and s["scene"] == "fiber_pile" else "-")
         s["rss_bytes_per_sphere"] = rss_per_sphere(s, base)
         s["speedup_vs_1T"] = None if speedup == "-" else float(speedup)
         s["ratio_to_lammps"] = None if ratio == "-" else float(ratio)
+        s["ratio_to_lammps_bead_spring"] = None if ratio_old == "-" else float(ratio_old)
         cps = s["contacts_end"] / s["spheres"] if s["contacts_end"] is not None else None
         rows.append([name, fmt(s["spheres"], "int"), fmt(s["bonds"], "int"), fmt(s["steps"], "int"),
                      thread_label(s), fmt(s["loop_s"], "s"), fmt(s["sphere_steps_per_s"], "sci"),
                      fmt(s["ns_per_bond_update"], "f1"), fmt(s["ns_per_contact"], "f1"),
                      fmt(cps, "f2"), fmt(s["neighbor_builds"], "int"),
-                     fmt(s["rss_bytes_per_sphere"], "int"), speedup, ratio])
+                     fmt(s["rss_bytes_per_sphere"], "int"), speedup, ratio, ratio_old])
     t1 = md_table(header, rows)
     prow = []
     for s in summ:
@@ -574,12 +600,87 @@ def main_tables(summ, base_fd, base_lmp):
         if p is None:
             continue
         covered = sum(v for v in p.values() if v is not None)
-        name = f"{s['scene']} (LAMMPS)" if s["program"] == "lammps" else s["scene"]
+        name = (f"{s['scene']} (LAMMPS, {s['deck']} deck)" if s["program"] == "lammps"
+                else s["scene"])
         prow.append([name, fmt(s["spheres"], "int"), thread_label(s)]
                     + [fmt(p[t], "pct") for t in PROFILE_TERMS] + [fmt(covered, "pct")])
     t2 = (md_table(["scene", "spheres", "threads"] + list(PROFILE_TERMS) + ["sum"], prow)
           if prow else "(no profile: the binary has no --profile, or --no-profile)")
     return t1, t2
+
+
+# --- the real-input suite ---------------------------------------------------------------------------
+
+# (name, generator, its options, scene folder): every scene generated by a script of bench/.
+SUITE = [("pile 12 digits", "fiber_pile/make_fibers.py", ["--digits", "12"], "fiber_pile"),
+         ("pile 9 digits", "fiber_pile/make_fibers.py", ["--digits", "9"], "fiber_pile"),
+         ("curved .geo", "curved/make_curves.py", [], "curved"),
+         ("two kinds", "fiber_pile/make_fibers.py", ["--two-kinds"], "two_kinds"),
+         ("dense pile", "fiber_pile/make_fibers.py", ["--dense"], "dense_pile")]
+
+
+def generate_suite(workdir, name, gen, opts, folder, size, seed, lammps, every):
+    """WORK/scenes/suite_NAME_NFxNS/ with the generated input (and data.fiber_pile) and the
+    scene; regenerated only when the size, seed, options or generator changed."""
+    d = workdir / "scenes" / f"suite_{name.replace(' ', '_').replace('.', '')}_{size_name(size)}"
+    d.mkdir(parents=True, exist_ok=True)
+    script = BENCH / gen
+    stamp = {"nf": size[0], "ns": size[1], "seed": seed, "opts": opts, "lammps": bool(lammps),
+             "gen": sha(script)}
+    stamp_file = d / "generated.json"
+    if not stamp_file.exists() or json.loads(stamp_file.read_text()) != stamp:
+        cmd = [sys.executable, str(script), str(size[0]), str(size[1]), "--seed", str(seed),
+               "--out", str(d)] + opts + (["--lammps"] if lammps else [])
+        p = subprocess.run(cmd, capture_output=True, text=True)
+        if p.returncode != 0:
+            raise BenchError(f"{gen} failed for {name} {size_name(size)}:\n{p.stderr}")
+        stamp_file.write_text(json.dumps(stamp))
+    text = (BENCH / folder / "scene.toml").read_text()
+    (d / "scene.toml").write_text(text)
+    # One output every `every` steps (dt is 1e-6 s in every scene of the suite).
+    (d / "scene_out.toml").write_text(
+        set_key(text, "simulation", "output_interval", f"{every}.0e-6"))
+    return d
+
+
+def run_suite(bench):
+    """Every scene of SUITE at every size, 1 thread, with and without one output every
+    --output-every steps, and the fair LAMMPS deck on the same spheres; repetition-outer."""
+    a = bench.a
+    t = 1 if bench.fd.has_threads else None
+    dirs = {(n, s): generate_suite(bench.work, n, g, o, f, s, a.seed, bench.lmp, a.output_every)
+            for n, g, o, f in SUITE for s in a.sizes}
+    for rep in range(a.repeat):
+        for (name, size), d in dirs.items():
+            for every in (0, a.output_every):
+                label = f"{name} {size_name(size)}" + (f" out{every}" if every else "")
+                extra = {"scene": name, "size": size_name(size), "output_every": every}
+                bench.fiberdem_run("suite", label, d / ("scene_out.toml" if every else "scene.toml"),
+                                   a.steps, t, rep, extra)
+                if bench.lmp:
+                    bench.lammps_run("suite", label, d / "data.fiber_pile", a.steps, rep,
+                                     {**extra, "deck": "fair"}, "fair", every)
+    summ = bench.medians("suite")
+    by = {(s["case"], s["program"]): s for s in summ}
+    rows = []
+    for s in summ:
+        lmp = by.get((s["case"], "lammps"))
+        if s["program"] == "lammps":
+            name, ratio = f"{s['scene']} (LAMMPS, fair deck)", "1.00"
+        else:
+            name = s["scene"]
+            ratio = fmt(paired_ratio(lmp, s), "f2") if lmp is not None else "-"
+        s["ratio_to_lammps"] = None if ratio == "-" else float(ratio)
+        p = s["profile_share"] or {}
+        cps = s["contacts_end"] / s["spheres"] if s["contacts_end"] is not None else None
+        rows.append([name, fmt(s["spheres"], "int"), fmt(s["bonds"], "int"),
+                     str(s["output_every"] or "-"), fmt(s["loop_s"], "s"),
+                     fmt(s["sphere_steps_per_s"], "sci"), fmt(s["ns_per_bond_update"], "f1"),
+                     fmt(s.get("scalar_share"), "pct"), fmt(s["ns_per_contact"], "f1"),
+                     fmt(cps, "f2"), fmt(p.get("output"), "pct"), ratio])
+    return summ, md_table(["scene", "spheres", "bonds", "output every", "loop s", "sphere-steps/s",
+                           "ns/bond update", "scalar bonds", "ns/contact", "contacts/sphere",
+                           "output share", "ratio to LAMMPS (fair)"], rows)
 
 
 # --- scaling, lean, peak -----------------------------------------------------------------------------
@@ -707,6 +808,10 @@ def parse_args(argv):
     ap.add_argument("--scaling-steps", type=positive_int, default=None,
                     help="steps of the scaling runs (default 500)")
     ap.add_argument("--lean", action="store_true", help="also the lean-pipeline table")
+    ap.add_argument("--suite", action="store_true",
+                    help="also the real-input suite (1 thread, --sizes, with and without output)")
+    ap.add_argument("--output-every", type=positive_int, default=None,
+                    help="steps between outputs in the suite's output variant (default 100)")
     ap.add_argument("--peak", action="store_true", help="also the machine peak (fiberdem_peak)")
     ap.add_argument("--peak-binary", default=None,
                     help="fiberdem_peak (default: bench/fiberdem_peak next to the fiberdem binary)")
@@ -722,11 +827,13 @@ def parse_args(argv):
         a.scaling_sizes = [(10, 10), (20, 10), (40, 10)]
         a.scaling_steps = a.scaling_steps or 50
         a.lean_size = (10, 10)
+        a.output_every = a.output_every or 10
     else:
         a.scaling_sizes = [(200, 20), (250, 50), (1000, 50), (4000, 50)]
         a.lean_size = (200, 20)
     a.steps = a.steps or 5000
     a.repeat = a.repeat or 3
+    a.output_every = a.output_every or 100
     a.scaling_steps = a.scaling_steps or 500
     for s in a.scenes:
         if s not in SCENES:
@@ -759,7 +866,7 @@ def main(argv=None):
                          "no profile table.")
         for n in notes:
             log("note: " + n)
-        need_lammps = not a.no_main and not a.no_lammps and "fiber_pile" in a.scenes
+        need_lammps = not a.no_lammps and ((not a.no_main and "fiber_pile" in a.scenes) or a.suite)
         lmp_path = find_lammps(need_lammps, notes)
         lmp = Lammps(lmp_path) if lmp_path else None
         bench = Bench(a, fd, lmp)
@@ -790,6 +897,12 @@ def main(argv=None):
                           "angles) per bond and step; in its profile, integration is Modify "
                           "(nve/sphere, gravity and the floor wall) and other is Comm + Other.")
             md += ["## Profile: share of the loop time per term", t2]
+        if a.suite:
+            log(f"suite: sizes {', '.join(map(size_name, a.sizes))}, {a.steps} steps, 1 thread"
+                + (", LAMMPS (fair deck)" if lmp else ""))
+            summ, t = run_suite(bench)
+            results["suite"] = summ
+            md += ["## Real-input suite (1 thread, medians of %d runs)" % a.repeat, t]
         if a.scaling:
             log(f"scaling: sizes {', '.join(map(size_name, a.scaling_sizes))}, {a.scaling_steps} steps")
             summ, t = run_scaling(bench)

@@ -17,6 +17,8 @@ from pathlib import Path
 from fiberdem_test import Failure, check
 
 NF, NS, STEPS = 10, 10, 50  # bench/run.py --tiny
+SUITE = ("pile 12 digits", "pile 9 digits", "curved .geo", "two kinds", "dense pile")
+EVERY = 10  # bench/run.py --tiny: the suite's output variant writes every 10 steps
 SPHERES = NF * NS
 BONDS = NF * (NS - 1)  # straight fibers, consecutive spheres bonded
 
@@ -27,7 +29,7 @@ def positive(x):
 
 def tiny(exe, source, work):
     cmd = [sys.executable, str(source / "bench" / "run.py"), "--tiny", "--no-lammps", "--lean",
-           "--scaling", "--fiberdem", str(exe), "--work", str(work)]
+           "--scaling", "--suite", "--fiberdem", str(exe), "--work", str(work)]
     p = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
     check(p.returncode == 0, f"run.py failed ({p.returncode}):\n{p.stderr[-3000:]}")
     res = json.loads((work / "results.json").read_text())
@@ -38,7 +40,7 @@ def tiny(exe, source, work):
 
     # Every single run: the counts of the scene, and the throughput consistent with them.
     runs = res["runs"]
-    check(len(runs) == 2 * len(threads) + 3 + 7, f"{len(runs)} runs")
+    check(len(runs) == 2 * len(threads) + 3 + 7 + 2 * len(SUITE), f"{len(runs)} runs")
     for r in runs:
         what = f"{r['section']} {r['case']} T{r['threads_requested']}"
         check(r["program"] == "fiberdem", f"{what}: a {r['program']} run with --no-lammps")
@@ -48,7 +50,9 @@ def tiny(exe, source, work):
         check(abs(r["sphere_steps_per_s"] * r["loop_s"] - work_done) <= 1e-6 * work_done,
               f"{what}: sphere-steps/s x loop s = {r['sphere_steps_per_s'] * r['loop_s']} "
               f"!= spheres x steps = {work_done}")
-        check(r["bonds_start"] == (r["spheres"] // NS) * (NS - 1), f"{what}: {r['bonds_start']} bonds")
+        if r["section"] != "suite":  # a rounded or curved fiber may lose its last sphere
+            check(r["bonds_start"] == (r["spheres"] // NS) * (NS - 1),
+                  f"{what}: {r['bonds_start']} bonds")
         check(positive(r["peak_rss_kib"]), f"{what}: peak RSS {r['peak_rss_kib']}")
 
     # The main table: one row per scene and thread count, at the tiny size.
@@ -74,6 +78,25 @@ def tiny(exe, source, work):
     for scene in ("fiber_pile", "chain"):
         check(re.search(rf"^\| {scene} \| 100 \| \d+ \| 50 \|", md, re.M),
               f"results.md has no {scene} row:\n{md}")
+
+    # The real-input suite: every scene with and without output, and every bond but the last
+    # (bonds mod the lane width) on the lane path at every evaluation (the initial forces and
+    # one per step), rounded, curved, mixed or dense (issue 18).
+    suite = {(s["scene"], s["output_every"]): s for s in res["suite"]}
+    check(sorted(suite) == sorted((n, e) for n in SUITE for e in (0, EVERY)),
+          f"suite rows {sorted(suite)}")
+    for r in (r for r in runs if r["section"] == "suite"):
+        what = f"suite {r['case']}"
+        check(r["bonds"] == r["bonds_start"] and r["bonds_start"] > 0, f"{what}: bonds broke")
+        w = r["bond_lane_width"]
+        check(w in (4, 8), f"{what}: lane width {w}")
+        want = (r["bonds_start"] % w) * (STEPS + 1)
+        check(r["bond_scalar_evaluations"] == want,
+              f"{what}: {r['bond_scalar_evaluations']} scalar bond evaluations, want {want}")
+        outputs = STEPS // EVERY + 1 if r["output_every"] else 2
+        check(r["outputs"] == outputs, f"{what}: {r['outputs']} outputs, want {outputs}")
+    check(re.search(r"^\| curved \.geo \| 100 \| 90 \| 10 \|", md, re.M),
+          f"results.md has no curved .geo row:\n{md}")
 
     # Scaling: 100, 200, 400 spheres.
     check([s["spheres"] for s in res["scaling"]] == [100, 200, 400],
