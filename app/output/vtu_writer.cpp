@@ -5,6 +5,7 @@
 #include <vtkCellData.h>
 #include <vtkCellType.h>
 #include <vtkCommand.h>
+#include <vtkDataArray.h>
 #include <vtkDoubleArray.h>
 #include <vtkErrorCode.h>
 #include <vtkExecutive.h>
@@ -20,6 +21,7 @@
 
 #include <climits>
 #include <cstddef>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <system_error>
@@ -165,6 +167,30 @@ void append_vtk_error(vtkObject*, unsigned long, void* client_data, void* call_d
     *errors += message;
 }
 
+/// A grid without cells gets one polygon of no points, with -1 in each integer cell array and
+/// NaN in each real one: meshio 5.0 reads no file with NumberOfCells="0" (its VTU reader indexes
+/// the first cell type) nor a VTK_EMPTY_CELL (it has no node count for "empty"), and reads a
+/// polygon of any size. VTK and ParaView draw nothing for it and skip NaN in ranges. Returns
+/// whether the grid holds an empty array (the connectivity, or a set of no points), which is
+/// then written uncompressed: meshio 5.0 cannot read a compressed array of no blocks either.
+bool add_placeholder_cell(vtkUnstructuredGrid* grid) {
+    if (grid->GetNumberOfCells() > 0) return grid->GetNumberOfPoints() == 0;
+    vtkNew<vtkCellArray> cells;
+    cells->InsertNextCell(0, static_cast<const vtkIdType*>(nullptr));
+    grid->SetCells(VTK_POLYGON, cells);
+    vtkCellData* data = grid->GetCellData();
+    for (int k = 0; k < data->GetNumberOfArrays(); ++k) {
+        vtkDataArray* a = data->GetArray(k);
+        if (a == nullptr) continue;
+        const bool real = a->GetDataType() == VTK_DOUBLE || a->GetDataType() == VTK_FLOAT;
+        a->SetNumberOfTuples(1);
+        for (int c = 0; c < a->GetNumberOfComponents(); ++c) {
+            a->SetComponent(0, c, real ? std::numeric_limits<double>::quiet_NaN() : -1.0);
+        }
+    }
+    return true;
+}
+
 /// Writes `grid` to `path` as binary, appended, zlib-compressed VTK XML, through
 /// "<path>.tmp" and a rename. Throws std::runtime_error naming `path`, with VTK's own messages.
 void write_grid(const std::filesystem::path& path, vtkUnstructuredGrid* grid) {
@@ -189,7 +215,10 @@ void write_grid(const std::filesystem::path& path, vtkUnstructuredGrid* grid) {
     // (2.5.0-1+deb12u2 and later, which parse ahead of the appended section), and meshio 5.0
     // misreads raw appended files. Inline binary reads everywhere.
     writer->SetDataModeToBinary();
-    writer->SetCompressorTypeToZLib();
+    if (add_placeholder_cell(grid))
+        writer->SetCompressorTypeToNone();
+    else
+        writer->SetCompressorTypeToZLib();
     // Level 1: most of the size gain of zlib (doubles compress little) at a fraction of level 5's
     // time, which at one output per few steps is a visible share of a run.
     if (auto* zlib = vtkZLibDataCompressor::SafeDownCast(writer->GetCompressor()))

@@ -2,6 +2,7 @@
 // own XML reader (or as text for .pvd and .csv) and compare every number with what was written.
 // Doubles are stored as Float64 and printed with %.17g, so every comparison is exact.
 
+#include <vtkCell.h>
 #include <vtkCellArray.h>
 #include <vtkCellData.h>
 #include <vtkCellType.h>
@@ -218,6 +219,29 @@ void check_particles_file(const fs::path& path, const Particles& p, const ForceT
                 });
 }
 
+/// A file without cells holds one polygon of no points, -1 in the integer cell arrays and NaN in
+/// the real ones, uncompressed: so meshio 5.0 reads it (README.md, "Output").
+void check_no_bonds_file(const fs::path& path, vtkUnstructuredGrid* grid) {
+    REQUIRE(grid->GetNumberOfCells() == 1);
+    CHECK(grid->GetCellType(0) == VTK_POLYGON);
+    CHECK(grid->GetCell(0)->GetNumberOfPoints() == 0);
+    vtkCellData* d = grid->GetCellData();
+    CHECK(d->GetNumberOfArrays() == 7);
+    for (int k = 0; k < d->GetNumberOfArrays(); ++k) {
+        vtkDataArray* a = d->GetArray(k);
+        INFO(a->GetName());
+        REQUIRE(a->GetNumberOfTuples() == 1);
+        if (std::string(a->GetName()) == "bond_id") {
+            CHECK(a->GetDataType() == VTK_INT);
+            CHECK(a->GetComponent(0, 0) == -1.0);
+        } else {
+            CHECK(a->GetDataType() == VTK_DOUBLE);
+            CHECK(std::isnan(a->GetComponent(0, 0)));
+        }
+    }
+    CHECK(read_text(path).find("compressor=") == std::string::npos);
+}
+
 /// The bonds file has all sphere centres as points and one line per listed bond, in order.
 void check_bonds_file(const fs::path& path, const Particles& p, const Bonds& b,
                       const BondObservables& o) {
@@ -225,6 +249,10 @@ void check_bonds_file(const fs::path& path, const Particles& p, const Bonds& b,
     const auto grid = read_vtu(path);
     const vtkIdType n = static_cast<vtkIdType>(o.bond.size());
     check_points(grid, p.position);
+    if (n == 0) {
+        check_no_bonds_file(path, grid);
+        return;
+    }
     REQUIRE(grid->GetNumberOfCells() == n);
     for (vtkIdType c = 0; c < n; ++c) {
         CHECK(grid->GetCellType(c) == VTK_LINE);
@@ -310,7 +338,7 @@ TEST_CASE("vtu writer: bonds file has one line per listed intact bond between sp
     CHECK(no_tmp_files(dir));
 }
 
-TEST_CASE("vtu writer: a bonds file with no intact bond keeps the points and has no cells") {
+TEST_CASE("vtu writer: a bonds file with no intact bond keeps the points and one empty polygon") {
     const fs::path dir = fresh_dir("no_bonds");
     const FiveSpheres s;
     FourBonds b;

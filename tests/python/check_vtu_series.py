@@ -13,22 +13,20 @@ Checks that
     finite;
   * every bonds file has the same N points as the particles file of its step, only line cells
     between distinct spheres, and one value per line of bond_id (distinct, >= 0), normal_force,
-    shear_force (>= 0), bending_moment (>= 0), twist_moment, strain, energy, all finite; the first
-    file has B0 lines, the last B1, and no bond reappears once gone;
+    shear_force (>= 0), bending_moment (>= 0), twist_moment, strain, energy, all finite (a file
+    without bonds: one polygon of no points, bond_id -1, NaN values); the first file has B0
+    lines, the last B1, and no bond reappears once gone;
   * walls files have only triangle cells and a wall_id per triangle.
 Exits 0 if all holds, else 1 after printing every mismatch found.
 """
 
 import argparse
-import base64
 import math
-import re
 import sys
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import meshio
-import meshio.vtu._vtu
 import numpy as np
 
 PARTICLE_ARRAYS = {  # name: number of components
@@ -51,38 +49,6 @@ BOND_ARRAYS = ["bond_id", "normal_force", "shear_force", "bending_moment", "twis
 QUATERNION_NORM_TOLERANCE = 1e-6
 
 MAX_MESSAGES = 30  # mismatches printed; the count of the rest follows
-
-
-# meshio 5.0 cannot read a .vtu with zero cells (a bonds file once every bond has broken), which
-# VTK and ParaView read fine: its compressed-array reader fails on an array of zero blocks
-# ("need at least one array to concatenate") and its cell sorter on an empty types array
-# (IndexError). These two wrappers return the empty results instead and change nothing else.
-_read_compressed_binary = meshio.vtu._vtu.VtuReader.read_compressed_binary
-
-
-def _read_compressed_binary_allowing_empty(self, data, dtype):
-    header_dtype = np.dtype(meshio.vtu._vtu.vtu_to_numpy_type[self.header_type])
-    if self.byte_order is not None:
-        header_dtype = header_dtype.newbyteorder("<" if self.byte_order == "LittleEndian" else ">")
-    chars = meshio.vtu._vtu.num_bytes_to_num_base64_chars(header_dtype.itemsize)
-    num_blocks = np.frombuffer(base64.b64decode(data[:chars])[:header_dtype.itemsize],
-                               header_dtype)[0]
-    if num_blocks == 0:
-        return np.empty(0, dtype=dtype)
-    return _read_compressed_binary(self, data, dtype)
-
-
-_vtk_cells_from_data = meshio.vtu._vtu.vtk_cells_from_data
-
-
-def _vtk_cells_from_data_allowing_none(connectivity, offsets, types, cell_data_raw):
-    if len(types) == 0:
-        return [], {}
-    return _vtk_cells_from_data(connectivity, offsets, types, cell_data_raw)
-
-
-meshio.vtu._vtu.VtuReader.read_compressed_binary = _read_compressed_binary_allowing_empty
-meshio.vtu._vtu.vtk_cells_from_data = _vtk_cells_from_data_allowing_none
 
 
 class Checker:
@@ -155,13 +121,6 @@ def read_vtu(check, path):
         return None
 
 
-def declared_cell_arrays(path):
-    """Names of the CellData arrays declared in a .vtu's XML header (before the data)."""
-    header = path.read_bytes().split(b"<AppendedData", 1)[0].decode("utf-8", "replace")
-    cell_data = re.search(r"<CellData[^>]*>(.*?)</CellData>", header, re.S)
-    return set(re.findall(r'Name="([^"]*)"', cell_data.group(1))) if cell_data else set()
-
-
 def one_value_per_item(check, path, name, array, n, components):
     """`array` has shape (n,) for one component or (n, components); returns it as 2-d or None."""
     array = np.asarray(array)
@@ -227,20 +186,32 @@ def check_bonds(check, path, n, particle_points):
         check.require(np.array_equal(mesh.points, particle_points),
                       f"{path}: points differ from the sphere centres of the particles file")
     types = [block.type for block in mesh.cells]
+    if types == ["polygon"]:
+        # No intact bond: one polygon of no points, bond_id -1, NaN values (meshio 5.0 reads no
+        # file without cells).
+        check.require(mesh.cells[0].data.shape == (1, 0),
+                      f"{path}: polygon cells of shape {mesh.cells[0].data.shape}, expected the "
+                      "one polygon of no points of a file without bonds")
+        for name in BOND_ARRAYS:
+            if not check.require(name in mesh.cell_data, f"{path}: cell array {name} missing"):
+                continue
+            values = np.concatenate(mesh.cell_data[name]).ravel()
+            expected = "-1" if name == "bond_id" else "NaN"
+            check.require(values.shape == (1,) and (values[0] == -1 if name == "bond_id"
+                                                    else np.isnan(values[0])),
+                          f"{path}: {name} of the no-bond placeholder is {values}, expected "
+                          f"{expected}")
+        return set()
     if not check.require(all(t == "line" for t in types),
                          f"{path}: cell blocks {types}, expected only 'line'"):
         return None
     lines = (np.concatenate([block.data for block in mesh.cells]) if mesh.cells
              else np.zeros((0, 2), dtype=int))
     n_bonds = len(lines)
+    check.require(n_bonds > 0, f"{path}: no cells (meshio 5.0 cannot read such a file)")
     check.require(np.all((lines >= 0) & (lines < n)), f"{path}: line ends outside 0..{n - 1}")
     check.require(np.all(lines[:, 0] != lines[:, 1]), f"{path}: a line joins a sphere to itself")
 
-    if n_bonds == 0:
-        # meshio returns no cell data for a file without cells: check the declarations instead.
-        missing = set(BOND_ARRAYS) - declared_cell_arrays(path)
-        check.require(not missing, f"{path}: cell arrays {sorted(missing)} missing")
-        return set()
     ids = None
     for name in BOND_ARRAYS:
         if not check.require(name in mesh.cell_data, f"{path}: cell array {name} missing"):
