@@ -21,6 +21,7 @@ import xml.etree.ElementTree as ET
 from pathlib import Path
 
 from paraview import simple as pv
+from vtkmodules.vtkIOXML import vtkXMLUnstructuredGridReader
 
 # Units of the cell arrays of bonds_NNNNNN.vtu (README.md, "Output"), for the colour bar.
 BOND_ARRAYS = {
@@ -62,16 +63,32 @@ class PipelineError(Exception):
     """A run directory or an option the pipeline cannot show; the message says why."""
 
 
-def series_times(pvd):
-    """The simulation times [s] listed in a .pvd collection, in file order."""
+def series_files(pvd):
+    """{time [s]: file} of the data sets listed in a .pvd collection, in file order."""
     try:
         root = ET.parse(pvd).getroot()
     except (OSError, ET.ParseError) as e:
         raise PipelineError(f"{pvd}: cannot read the collection: {e}")
-    times = [float(d.get("timestep")) for d in root.iter("DataSet")]
-    if not times:
+    files = {float(d.get("timestep")): Path(pvd).parent / d.get("file")
+             for d in root.iter("DataSet")}
+    if not files:
         raise PipelineError(f"{pvd}: lists no data set")
-    return times
+    return files
+
+
+def series_times(pvd):
+    """The simulation times [s] listed in a .pvd collection, in file order."""
+    return list(series_files(pvd))
+
+
+def read_vtu(path):
+    """One .vtu file through VTK's own reader, outside ParaView's pipeline: the colour range and
+    the camera need every output's values, and reading them through the pipeline's proxies
+    costs several times as much in the GUI."""
+    reader = vtkXMLUnstructuredGridReader()
+    reader.SetFileName(str(path))
+    reader.Update()
+    return reader.GetOutput()
 
 
 def check_run_dir(run_dir):
@@ -93,7 +110,9 @@ class FiberdemPipeline:
     def __init__(self, run_dir, view, array="normal_force", sphere_resolution=None):
         self.run_dir = check_run_dir(run_dir)
         self.view = view
-        self.times = series_times(self.run_dir / "particles.pvd")
+        self.particle_files = series_files(self.run_dir / "particles.pvd")
+        self.bond_files = series_files(self.run_dir / "bonds.pvd")
+        self.times = list(self.particle_files)
 
         self.particles = pv.PVDReader(registrationName="particles.pvd",
                                       FileName=str(self.run_dir / "particles.pvd"))
@@ -133,7 +152,10 @@ class FiberdemPipeline:
         self.spheres.OrientationArray = ["POINTS", "No orientation array"]
         self.spheres.GlyphMode = "All Points"
         n = self._sphere_count()
-        theta, phi = sphere_resolution or ((20, 14) if n <= 5000 else (12, 8))
+        # Fewer facets for more spheres: the glyphs of one output and their first render cost
+        # in proportion to the facets (2400 spheres at 20 x 14: 1.2 M triangles, seconds).
+        theta, phi = sphere_resolution or ((20, 14) if n <= 1000 else
+                                           (12, 8) if n <= 20000 else (8, 6))
         self.spheres.GlyphType.ThetaResolution = theta
         self.spheres.GlyphType.PhiResolution = phi
 
@@ -158,6 +180,14 @@ class FiberdemPipeline:
 
     def _show(self):
         view = self.view
+        # Show() glyphs the spheres at the view's time: make it the last output, which both
+        # scripts show first (the glyphs of one output of a large run take seconds and 100s of MB).
+        # The animation scene is set up here, before anything is shown: set up later (in the
+        # GUI) it moves to the first output and glyphs that too.
+        scene = pv.GetAnimationScene()
+        scene.UpdateAnimationUsingDataTimeSteps()
+        scene.AnimationTime = self.times[-1]
+        view.ViewTime = self.times[-1]
         view.OrientationAxesVisibility = 0
         if hasattr(view, "UseColorPaletteForBackground"):
             view.UseColorPaletteForBackground = 0
@@ -213,8 +243,9 @@ class FiberdemPipeline:
         clock_display.WindowLocation = "Upper Left Corner"
         clock_display.FontSize = 16
         clock_display.Color = TEXT_COLOR
-        # The first Render() of paraview.simple resets the camera: have it before fit_camera.
-        pv.Render(view)
+        # The first Render() of paraview.simple would reset the camera that fit_camera sets (and
+        # render twice): not here, and not later.
+        pv._DisableFirstRenderCameraReset()
 
     # -- time, colours, camera ----------------------------------------------------------------
 
@@ -235,15 +266,15 @@ class FiberdemPipeline:
     def value_range(self, times):
         """Smallest and largest value of the array (magnitude of a vector) over `times`."""
         lo, hi = math.inf, -math.inf
-        source = self.bonds if self.association == "CELLS" else self.particles
+        cells = self.association == "CELLS"
         for t in times:
-            source.UpdatePipeline(t)
-            data = (source.CellData if self.association == "CELLS" else source.PointData)
-            info = data.GetArray(self.array)
-            if info is None:  # a bonds file without cells carries no values
+            grid = read_vtu((self.bond_files if cells else self.particle_files)[t])
+            array = (grid.GetCellData() if cells else grid.GetPointData()).GetArray(self.array)
+            if array is None or array.GetNumberOfTuples() == 0:
                 continue
-            a, b = info.GetRange(-1 if self.vector else 0)
-            lo, hi = min(lo, a), max(hi, b)
+            a, b = array.GetFiniteRange(-1 if self.vector else 0)
+            if a <= b:  # a bonds file without intact bonds holds NaN only: no range
+                lo, hi = min(lo, a), max(hi, b)
         if not math.isfinite(lo):
             lo, hi = 0.0, 0.0
         return lo, hi
@@ -276,14 +307,22 @@ class FiberdemPipeline:
         return lo, hi
 
     def sphere_bounds(self, times):
-        """Bounding box [xmin, xmax, ymin, ymax, zmin, zmax] of the spheres over `times` [m]."""
+        """Bounding box [xmin, xmax, ymin, ymax, zmin, zmax] of the spheres over `times` [m]: the
+        sphere centres' box widened by the largest radius. From the particles files alone, so no
+        output is glyphed for it (glyphing every output made the GUI slow to open)."""
         box = [math.inf, -math.inf] * 3
         for t in times:
-            self.spheres.UpdatePipeline(t)
-            b = self.spheres.GetDataInformation().GetBounds()
+            grid = read_vtu(self.particle_files[t])
+            radius = grid.GetPointData().GetArray("radius")
+            if grid.GetNumberOfPoints() == 0 or radius is None:
+                continue
+            b = grid.GetBounds()
+            r = max(radius.GetRange()[1], 0.0)
             for k in range(3):
-                box[2 * k] = min(box[2 * k], b[2 * k])
-                box[2 * k + 1] = max(box[2 * k + 1], b[2 * k + 1])
+                box[2 * k] = min(box[2 * k], b[2 * k] - r)
+                box[2 * k + 1] = max(box[2 * k + 1], b[2 * k + 1] + r)
+        if not math.isfinite(box[0]):  # no sphere at these times
+            box = [-1e-3, 1e-3] * 3
         return box
 
     def fit_camera(self, box, width, height, view_name="auto"):

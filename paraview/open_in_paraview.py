@@ -64,9 +64,6 @@ def build(run_dir, array, view):
     width, height = view.ViewSize if min(view.ViewSize) > 0 else (800, 600)
     lo, hi = p.set_range(*p.value_range(p.times))
     name = p.fit_camera(p.sphere_bounds(p.times), width, height)
-    scene = pv.GetAnimationScene()
-    scene.UpdateAnimationUsingDataTimeSteps()
-    scene.AnimationTime = p.times[-1]
     p.set_time(p.times[-1])
     pv.SetActiveSource(p.spheres)
     pv.Render(view)
@@ -103,6 +100,8 @@ def command_line(argv):
     state = args.state or args.run_dir / "fiberdem.pvsm"
     view = pv.CreateView("RenderView")
     view.ViewSize = [1200, 800]
+    # pvpython makes no layout; a state without one opens as a blank window in the GUI.
+    pv.AssignViewToLayout(view=view, layout=pv.CreateLayout("fiberdem"), hint=0)
     try:
         build(args.run_dir, args.array, view)
     except PipelineError as e:
@@ -115,11 +114,11 @@ def command_line(argv):
     return 0
 
 
-if globals().get("__file__"):
+if globals().get("__file__") and __name__ == "__main__":
     status = command_line(sys.argv[1:])
     if status != 0:  # pvpython can crash in its clean-up after sys.exit(): see render.py
         sys.stdout.flush()
         sys.stderr.flush()
         os._exit(status)
-else:
+elif not globals().get("__file__"):
     gui()

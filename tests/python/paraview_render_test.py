@@ -6,8 +6,9 @@ still straight to 0.2 px, so in the front view it is a row of 51 touching discs 
 along L + 2r = 0.102 m: its pixel box has the aspect (L + 2r) / 2r = 51, the discs cover pi/4 of
 that box, and the camera fit makes the box span the picture's width less the margin.
 Also: --frames writes one frame per output, and open_in_paraview.py saves a state with the
-same pipeline. ParaView and Xvfb are installed by install-deps.sh, so
-a missing pvbatch or xvfb-run is a failure, not a skip."""
+same pipeline, which loads (as `paraview --state` does) into a layout showing the spheres.
+ParaView and Xvfb are installed by install-deps.sh, so a missing pvbatch or xvfb-run is a
+failure, not a skip."""
 
 import shutil
 import subprocess
@@ -33,6 +34,26 @@ MARGIN = 1.08
 WIDTH_FILL = (0.88, 0.96)
 MIN_COLOURS = 50  # shaded spheres and a colour map give hundreds
 X_RETRIES = 3  # a busy machine now and then loses the connection to a fresh Xvfb
+
+# pvbatch STATE PNG: loads a state as the GUI does, reports its layouts and what the render
+# view shows, and saves the picture of the whole layout.
+LOAD_STATE = """
+import sys
+from paraview import simple as pv
+pv.LoadState(sys.argv[1])
+views = [v for v in pv.GetViews() if v.GetXMLName() == "RenderView"]
+layouts = list(pv.GetLayouts().values())
+in_layout = any(pv.GetLayout(v) is not None for v in views)
+print(f"layouts {len(layouts)}, render view in a layout: {'yes' if in_layout else 'no'}")
+for (name, _), source in pv.GetSources().items():
+    for v in views:
+        d = pv.servermanager.GetRepresentation(source, v)
+        if d is not None and d.Visibility:
+            print(f"shown: {name}")
+if layouts:
+    pv.SaveScreenshot(sys.argv[2], layouts[0], ImageResolution=[600, 400],
+                      TransparentBackground=0)
+"""
 
 
 def paraview(tool, *args):
@@ -136,6 +157,24 @@ def test(exe, source):
         check(str((out / "particles.pvd").resolve()) in text or str(out / "particles.pvd") in text,
               "the state does not read the run's particles.pvd")
         check('value="strain"' in text, "the state does not colour by --array strain")
+
+        # The state as `paraview --state` opens it: a layout holding the render view, the
+        # spheres and bonds shown in it, and the layout's picture not blank.
+        loaded = tmp / "state.png"
+        (tmp / "load_state.py").write_text(LOAD_STATE)
+        code, stdout, err = paraview("pvbatch", tmp / "load_state.py", state, loaded)
+        check(code == 0, f"loading the state failed ({code}):\n{stdout}{err[-3000:]}")
+        print(stdout.strip())
+        check("layouts 1, render view in a layout: yes" in stdout,
+              f"the state has no layout with the render view (it opens blank): {stdout}")
+        for name in ("spheres", "bonds"):
+            check(f"shown: {name}" in stdout, f"the state does not show {name}: {stdout}")
+        image = read_png(loaded)[:, :, :3]
+        drawn = np.any(image != background, axis=2).mean()
+        colours = len(np.unique(image.reshape(-1, 3), axis=0))
+        print(f"state picture: {drawn:.4f} of the pixels drawn, {colours} colours")
+        check(drawn > 0.005 and colours >= MIN_COLOURS,
+              f"the state's layout renders blank: {drawn:.4f} drawn, {colours} colours")
 
 
 if __name__ == "__main__":
