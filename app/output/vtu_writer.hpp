@@ -26,7 +26,9 @@ void write_particles_vtu(const std::filesystem::path& path, const Particles& par
 /// there is one VTK_LINE (i, j) per bond listed in `observables.bond`, in that order. Cell data:
 /// `bond_id` (int, index into `bonds`), `normal_force` [N], `shear_force` [N] (magnitude),
 /// `bending_moment` [N m] (magnitude), `twist_moment` [N m], `strain` ((s - s_0)/s_0, 1),
-/// `energy` [J]. Throws std::runtime_error naming `path` if the observables' arrays differ in
+/// `energy` [J]. With no bond listed the file holds one polygon of no points instead, with
+/// `bond_id` -1 and NaN values (meshio 5.0 reads no file without cells).
+/// Throws std::runtime_error naming `path` if the observables' arrays differ in
 /// length, a listed bond is out of range or broken, or the file cannot be written.
 void write_bonds_vtu(const std::filesystem::path& path, const Particles& particles,
                      const Bonds& bonds, const BondObservables& observables);
