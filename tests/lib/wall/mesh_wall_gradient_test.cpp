@@ -85,8 +85,11 @@ struct WallEvaluation {
     std::vector<Vec3> wall_forces;
 };
 
-WallEvaluation two_steps(const std::vector<TriangleMesh>& m, Particles p) {
-    MeshWallTerm t = term(m, damped_wall, damped_spheres);
+WallEvaluation two_steps(const std::vector<TriangleMesh>& m, Particles p,
+                         const WallMotion& motion = {}) {
+    std::vector<MeshWall> w;
+    for (const TriangleMesh& mesh : m) w.push_back(MeshWall{mesh, damped_wall, motion});
+    MeshWallTerm t(std::move(w), damped_spheres, 1.0);
     evaluate(t, p, dt);
     for (std::size_t k = 0; k < p.size(); ++k) p.position[k] += dt * p.velocity[k];
     WallEvaluation out{evaluate(t, p, dt, dt), t.wall_forces()};
@@ -209,13 +212,22 @@ TEST_CASE("mesh wall: a rigid rotation of meshes and spheres rotates forces and 
     constexpr double round_off = 1e-12;  // closest points and a contact on rotated inputs
     Random rng(252);
     const Particles p = scattered(rng);
-    const WallEvaluation e0 = two_steps(meshes(), p);
+    // Fixed, or translating and turning about a point inside the container.
+    const bool move = GENERATE(false, true);
+    INFO((move ? "moving" : "fixed") << " meshes");
+    const WallMotion motion =
+        move ? WallMotion{Vec3(0.01, 0.0, -0.02), Vec3(0.0, 0.5, 1.0), Vec3::Constant(5e-3)}
+             : WallMotion{};
+    const WallEvaluation e0 = two_steps(meshes(), p, motion);
     REQUIRE(e0.e.energy.potential > 0.0);
     const double F = max_norm(e0.e.ft.force), T = max_norm(e0.e.ft.torque);
     for (int trial = 0; trial < 3; ++trial) {
         const Mat3 R = rng.rotation().toRotationMatrix();
         const Vec3 c = rng.vector(0.01);
-        const WallEvaluation e1 = two_steps(rotated(meshes(), R, c), rotated(p, R, c));
+        const WallMotion turned_motion{R * motion.velocity, R * motion.angular_velocity,
+                                       c + R * (motion.centre - c)};
+        const WallEvaluation e1 =
+            two_steps(rotated(meshes(), R, c), rotated(p, R, c), move ? turned_motion : motion);
         for (std::size_t k = 0; k < p.size(); ++k) {
             INFO("sphere " << k);
             CHECK((e1.e.ft.force[k] - R * e0.e.ft.force[k]).norm() <= round_off * F);
@@ -225,7 +237,9 @@ TEST_CASE("mesh wall: a rigid rotation of meshes and spheres rotates forces and 
             CHECK((e1.wall_forces[w] - R * e0.wall_forces[w]).norm() <= round_off * F * p.size());
         CHECK(e1.e.energy.potential == Approx(e0.e.energy.potential).epsilon(round_off));
         CHECK(e1.e.energy.dissipation == Approx(e0.e.energy.dissipation).epsilon(1e-9));
+        CHECK(e1.e.energy.work == Approx(e0.e.energy.work).epsilon(1e-9));
     }
+    if (move) CHECK(e0.e.energy.work != 0.0);
 }
 
 TEST_CASE("mesh wall: permuting spheres, triangles and vertices changes only the labels",
@@ -256,9 +270,14 @@ TEST_CASE("mesh wall: the force on each wall is minus the force of the spheres t
     Random rng(254);
     const Particles p = scattered(rng);
     const std::vector<TriangleMesh> m = meshes();
+    const bool move = GENERATE(false, true);
+    INFO((move ? "moving" : "fixed") << " meshes");
+    const WallMotion motion =
+        move ? WallMotion{Vec3(0.01, 0.0, -0.02), Vec3(0.0, 0.5, 1.0), Vec3::Constant(5e-3)}
+             : WallMotion{};
     for (std::size_t w = 0; w < m.size(); ++w) {
         INFO("wall " << w);
-        const WallEvaluation e = two_steps({m[w]}, p);
+        const WallEvaluation e = two_steps({m[w]}, p, motion);
         Vec3 on_spheres = Vec3::Zero();
         double scale = 0.0;
         for (const Vec3& f : e.e.ft.force) {

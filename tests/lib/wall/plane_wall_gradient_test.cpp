@@ -102,7 +102,17 @@ std::vector<PlaneWall> rotated(std::vector<PlaneWall> w, const Mat3& R, const Ve
         x.point = c + R * (x.point - c);
         x.normal = R * x.normal;
         x.axis = R * x.axis;
+        x.motion.velocity = R * x.motion.velocity;
+        x.motion.angular_velocity = R * x.motion.angular_velocity;
+        x.motion.centre = c + R * (x.motion.centre - c);
     }
+    return w;
+}
+
+// The walls of walls(m), moving: translating and turning about a point off them.
+std::vector<PlaneWall> moving(std::vector<PlaneWall> w) {
+    for (PlaneWall& x : w)
+        x.motion = WallMotion{Vec3(0.0, 0.1, -0.05), Vec3(1.0, 0.0, 2.0), Vec3(0.002, -0.001, 0.0)};
     return w;
 }
 
@@ -195,7 +205,9 @@ TEST_CASE("plane wall: a rigid rotation of walls and spheres rotates forces and 
     constexpr double round_off = 1e-12;  // a few flops per contact, on rotated inputs
     Random rng(242);
     const Particles p = scattered(rng);
-    const std::vector<PlaneWall> w = walls(damped_wall);
+    const bool move = GENERATE(false, true);
+    INFO((move ? "moving" : "fixed") << " walls");
+    const std::vector<PlaneWall> w = move ? moving(walls(damped_wall)) : walls(damped_wall);
     const WallEvaluation e0 = two_steps(w, p);
     REQUIRE(e0.e.energy.potential > 0.0);
     const double F = max_norm(e0.e.ft.force), T = max_norm(e0.e.ft.torque);
@@ -208,10 +220,13 @@ TEST_CASE("plane wall: a rigid rotation of walls and spheres rotates forces and 
             CHECK((e1.e.ft.torque[k] - R * e0.e.ft.torque[k]).norm() <= round_off * T);
         }
         for (std::size_t k = 0; k < w.size(); ++k)
-            CHECK((e1.wall_forces[k] - R * e0.wall_forces[k]).norm() <= round_off * F);
+            // A sum of the 24 spheres' forces, each within round_off F (measured 1.2e-12 F).
+            CHECK((e1.wall_forces[k] - R * e0.wall_forces[k]).norm() <= round_off * F * 24.0);
         CHECK(e1.e.energy.potential == Approx(e0.e.energy.potential).epsilon(round_off));
         CHECK(e1.e.energy.dissipation == Approx(e0.e.energy.dissipation).epsilon(1e-9));
+        CHECK(e1.e.energy.work == Approx(e0.e.energy.work).epsilon(1e-9));
     }
+    if (move) CHECK(e0.e.energy.work != 0.0);
 }
 
 TEST_CASE("plane wall: permuting the spheres' storage changes only the labels",
@@ -238,7 +253,9 @@ TEST_CASE("plane wall: the force on each wall is minus the force of the spheres 
     constexpr double round_off = 1e-13;  // sums of 24 forces in another order
     Random rng(244);
     const Particles p = scattered(rng);
-    const std::vector<PlaneWall> w = walls(damped_wall);
+    const bool move = GENERATE(false, true);
+    INFO((move ? "moving" : "fixed") << " walls");
+    const std::vector<PlaneWall> w = move ? moving(walls(damped_wall)) : walls(damped_wall);
     for (std::size_t k = 0; k < w.size(); ++k) {
         INFO("wall " << k);
         const WallEvaluation e = two_steps({w[k]}, p);
