@@ -1,9 +1,11 @@
 # The CLI, scene parsing, run orchestration and all file output.
 set(VTK_HINT_DIR "/usr/lib/x86_64-linux-gnu/cmake/paraview-5.11/vtk")
-find_package(VTK 9 CONFIG REQUIRED COMPONENTS CommonCore CommonDataModel IOXML HINTS ${VTK_HINT_DIR})
+find_package(VTK 9 CONFIG REQUIRED COMPONENTS CommonCore CommonDataModel IOCore IOXML HINTS ${VTK_HINT_DIR})
 find_package(CLI11 CONFIG REQUIRED)
 find_package(tomlplusplus CONFIG REQUIRED)
 find_package(nlohmann_json 3 CONFIG REQUIRED)
+# zlib for the particles and bonds files (output/vtu_stream.cpp).
+find_package(ZLIB REQUIRED)
 
 add_library(fiberdem_app STATIC
   scene.cpp
@@ -13,8 +15,10 @@ add_library(fiberdem_app STATIC
   run_report.cpp
   cli.cpp
   output/vtu_writer.cpp
+  output/vtu_stream.cpp
   output/pvd_collection.cpp
   output/series_writer.cpp
+  output/output_thread.cpp
   output/energy_csv.cpp
   verify/verify.cpp
   verify/verify_case.cpp
@@ -38,4 +42,4 @@ set_property(SOURCE verify/report.cpp APPEND PROPERTY COMPILE_DEFINITIONS
 target_link_libraries(fiberdem_app
   PUBLIC fiberdem_lib fiberdem_geometry
   PRIVATE ${VTK_LIBRARIES} CLI11::CLI11 tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json
-          fiberdem_warnings)
+          ZLIB::ZLIB fiberdem_warnings)

@@ -33,6 +33,11 @@ int main_cli(int argc, char** argv) {
     int threads = 0;
     run_cmd->add_option("--threads,-j", threads, "threads of the time loop (default: all cores)")
         ->check(CLI::PositiveNumber);
+    run_cmd->add_flag("--fixed-threads", run.fixed_threads,
+                      "run on --threads threads throughout (by default the run takes one thread "
+                      "while that is faster, e.g. on a core another process keeps busy)");
+    run_cmd->add_flag("--sync-output", run.sync_output,
+                      "write each output state before the time loop goes on (no output thread)");
     run_cmd->add_flag("--profile", run.profile,
                       "time each part of the step (bonds, contacts, walls, neighbour search, "
                       "integration, output) and print the shares");

@@ -7,12 +7,16 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 
 #include "app/build_model.hpp"
 #include "app/output/energy_csv.hpp"
+#include "app/output/output_thread.hpp"
 #include "app/output/series_writer.hpp"
+#include "app/output/state_copy.hpp"
 #include "app/output/wall_mesh.hpp"
 #include "app/run_report.hpp"
 #include "lib/bond/bond_term.hpp"
@@ -200,12 +204,32 @@ RunStatus run_scene(const RunOptions& opt) {
 
     std::size_t output_index = 0;
     double output_seconds = 0.0;
+    // The files of a state are written on a thread of their own from a copy, while the loop
+    // goes on; an error there comes back here at the next output (or at the end).
+    // --sync-output writes them here, from the engine's arrays (no copy, the same bytes).
+    OutputThread output_thread(!opt.sync_output);
     auto output = [&]() {
         const auto t0 = Clock::now();
-        if (walls.moving()) writer.write_walls_step(output_index, sim.time(), walls.at(sim.time()));
-        writer.write_step(
-            output_index++, sim.time(), sim.particles(), sim.forces(), model.bonds,
-            [&]() { return observe_bonds(sim.particles(), model.bonds, model.bending); });
+        const std::size_t index = output_index++;
+        if (opt.sync_output) {
+            if (walls.moving()) writer.write_walls_step(index, sim.time(), walls.at(sim.time()));
+            writer.write_step(index, sim.time(), sim.particles(), sim.forces(), model.bonds, [&]() {
+                return observe_bonds(sim.particles(), model.bonds, model.bending);
+            });
+        } else {
+            output_thread.wait();  // the previous state written: one copy at a time
+            auto state =
+                std::make_shared<const StateCopy>(sim.particles(), sim.forces(), model.bonds);
+            std::optional<WallMesh> moved;
+            if (walls.moving()) moved = walls.at(sim.time());
+            output_thread.submit([&writer, &model, state, moved = std::move(moved), index,
+                                  time = sim.time()]() {
+                if (moved) writer.write_walls_step(index, time, *moved);
+                writer.write_step(
+                    index, time, state->spheres(model.particles), state->bonds,
+                    [&]() { return observe_bonds(state->moving, state->bonds, model.bending); });
+            });
+        }
         const EnergyBalance& e = sim.energy();
         const Momentum mom = momentum(sim.particles());
         std::vector<double> row = {static_cast<double>(sim.steps()),
@@ -239,6 +263,7 @@ RunStatus run_scene(const RunOptions& opt) {
         interval > 0 ? std::max(1L, std::lround(interval / dt)) : std::numeric_limits<long>::max();
     Progress progress(opt.progress, steps);
     if (opt.profile) sim.enable_profile();
+    if (!opt.fixed_threads) sim.choose_team_size();
     // Work counters for the performance report: bond and contact evaluations over the run.
     double bond_updates = 0.0, contact_updates = 0.0, wall_contact_updates = 0.0;
     std::size_t intact = model.bonds.count_intact();
@@ -280,6 +305,11 @@ RunStatus run_scene(const RunOptions& opt) {
         progress.update(s, sim.time());
     }
     if (status == RunStatus::completed && last_output_step != steps && steps > 0) output();
+    {
+        const auto t0 = Clock::now();
+        output_thread.wait();
+        output_seconds += seconds_since(t0);
+    }
     const double loop_seconds = seconds_since(t_loop);
 
     info["status"] = status == RunStatus::completed ? "completed" : "diverged";

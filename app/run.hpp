@@ -15,6 +15,8 @@ struct RunOptions {
     bool progress = true;            ///< progress line on stderr when it is a terminal
     std::optional<int> threads;      ///< threads of the time loop (default: all cores)
     bool profile = false;            ///< time each part of the step and report the shares
+    bool sync_output = false;        ///< write each output state before the loop goes on
+    bool fixed_threads = false;      ///< keep `threads` all run (else one while that is faster)
 };
 
 /// Exit status of a run.

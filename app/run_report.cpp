@@ -164,7 +164,7 @@ nlohmann::json performance_json(const Simulation& sim, const Model& model, const
     const double sphere_steps =
         static_cast<double>(model.particles.size()) * static_cast<double>(sim.steps());
     nlohmann::json j = {
-        {"threads", thread_count()},
+        {"threads", opt.threads.value_or(available_cores())},
         {"loop_s", loop_seconds},
         {"steps", sim.steps()},
         {"spheres", model.particles.size()},
@@ -177,6 +177,12 @@ nlohmann::json performance_json(const Simulation& sim, const Model& model, const
          contacts.sphere_term() ? contacts.sphere_term()->neighbor_list().builds() : 0},
         {"neighbor_pairs_end",
          contacts.sphere_term() ? contacts.sphere_term()->neighbor_list().pair_count() : 0}};
+    if (const auto& choice = sim.team_size_choice()) {
+        // The team size chosen by measurement (TeamSizeChoice): how often it changed, and the
+        // steps that ran on one thread.
+        j["team_size_switches"] = choice->switches();
+        j["steps_on_one_thread"] = choice->steps_on_one();
+    }
     if (!opt.profile) return j;
     j["contact_updates"] = contact_updates;
     j["wall_contact_updates"] = wall_contact_updates;

@@ -20,6 +20,7 @@ add_library(fiberdem_lib STATIC
   force/viscous_damping.cpp
   integrate/velocity_verlet.cpp
   parallel.cpp
+  team_size.cpp
   simulation.cpp
 )
 target_include_directories(fiberdem_lib PUBLIC ${PROJECT_SOURCE_DIR})

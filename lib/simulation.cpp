@@ -138,6 +138,7 @@ TermEnergy Simulation::evaluate_forces_and_kick(VelocityVerlet::Motion& motion, 
         wait = last_two_stage || std::find(held_.begin(), held_.end(), 1) != held_.end();
     }
     if (work_.size() < team_size) work_.resize(team_size);
+    const auto team_start = team_choice_ ? Clock::now() : Clock::time_point{};
     run_team(n, [&](const Team& shared) {
         Team team = shared;
         ThreadWork& work = work_[team.index];
@@ -184,6 +185,11 @@ TermEnergy Simulation::evaluate_forces_and_kick(VelocityVerlet::Motion& motion, 
         }
         if (team.index == 0) lap(profile_.integration_seconds);
     });
+    if (team_choice_ && n >= default_grain) {  // a loop that runs on a team at all
+        team_choice_->record(seconds(team_start, Clock::now()));
+        if (static_cast<int>(team_choice_->size()) != thread_count())
+            set_thread_count(static_cast<int>(team_choice_->size()));
+    }
     if (team_size > 1 && ++steps_since_balance_ == balance_interval) balance(n, team_size);
     TermEnergy sum;
     for (std::size_t k = 0; k < k_end; ++k) {
@@ -195,7 +201,15 @@ TermEnergy Simulation::evaluate_forces_and_kick(VelocityVerlet::Motion& motion, 
     return sum;
 }
 
-Simulation::~Simulation() { set_team_cut(0, {}); }
+Simulation::~Simulation() {
+    set_team_cut(0, {});
+    if (team_choice_ && team_choice_->size() == 1) set_thread_count(most_threads_);
+}
+
+void Simulation::choose_team_size() {
+    most_threads_ = thread_count();
+    team_choice_.emplace(static_cast<std::size_t>(most_threads_));
+}
 
 void Simulation::balance(std::size_t n, std::size_t team) {
     steps_since_balance_ = 0;

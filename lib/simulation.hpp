@@ -10,6 +10,7 @@
 
 #include "lib/force/force_term.hpp"
 #include "lib/integrate/velocity_verlet.hpp"
+#include "lib/team_size.hpp"
 
 namespace fiberdem {
 
@@ -78,6 +79,13 @@ class Simulation {
         profile_.term_seconds.assign(terms_.size(), 0.0);
     }
     const Profile& profile() const { return profile_; }
+    /// From the next step on, the team size follows the faster of thread_count() threads and
+    /// one, measured as the run goes (TeamSizeChoice; the same bits on either). The thread
+    /// count is set back when the Simulation ends.
+    void choose_team_size();
+    /// The choice, if choose_team_size was called.
+    const std::optional<TeamSizeChoice>& team_size_choice() const { return team_choice_; }
+
     /// The team's division of the spheres as it runs now: thread t takes spheres
     /// [first[t], first[t + 1]); empty until a team of more than one thread has run a step.
     std::vector<std::size_t> thread_spheres() const;
@@ -135,6 +143,8 @@ class Simulation {
     double initial_internal_cm_ = 0.0;  // [J]
     bool profiling_ = false;
     Profile profile_;
+    std::optional<TeamSizeChoice> team_choice_;
+    int most_threads_ = 1;  // thread_count() when the choice began
 };
 
 /// The smallest of all limits (the governing one), or nothing when no term limits dt.

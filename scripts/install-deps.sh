@@ -10,7 +10,7 @@ packages=(
   libgmsh-dev gmsh
   paraview-dev paraview python3-paraview
   python3-meshio python3-numpy python3-matplotlib
-  nlohmann-json3-dev
+  nlohmann-json3-dev zlib1g-dev
   xvfb xauth
 )
 if [ "${1:-}" = "--bench" ]; then packages+=(lammps); fi

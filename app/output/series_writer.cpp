@@ -77,21 +77,27 @@ void SeriesWriter::write_walls_step(std::size_t index, double time, const WallMe
 void SeriesWriter::write_step(std::size_t index, double time, const Particles& particles,
                               const ForceTorque& ft, const Bonds& bonds,
                               const BondObservables& observables) {
-    write_step_files(index, time, particles, ft, [&](const std::filesystem::path& path) {
-        write_bonds_vtu(path, particles, bonds, observables);
-    });
+    write_step_files(index, time, sphere_arrays(particles, ft),
+                     [&](const std::filesystem::path& path) {
+                         write_bonds_vtu(path, particles, bonds, observables);
+                     });
 }
 
 void SeriesWriter::write_step(std::size_t index, double time, const Particles& particles,
                               const ForceTorque& ft, const Bonds& bonds,
                               const std::function<BondObservables()>& observe) {
-    write_step_files(index, time, particles, ft, [&](const std::filesystem::path& path) {
-        write_bonds_vtu(path, particles, bonds, observe());
+    write_step(index, time, sphere_arrays(particles, ft), bonds, observe);
+}
+
+void SeriesWriter::write_step(std::size_t index, double time, const SphereArrays& spheres,
+                              const Bonds& bonds, const std::function<BondObservables()>& observe) {
+    write_step_files(index, time, spheres, [&](const std::filesystem::path& path) {
+        write_bonds_vtu(path, spheres.position, bonds, observe());
     });
 }
 
 void SeriesWriter::write_step_files(
-    std::size_t index, double time, const Particles& particles, const ForceTorque& ft,
+    std::size_t index, double time, const SphereArrays& spheres,
     const std::function<void(const std::filesystem::path&)>& write_bonds) {
     // Check the time first, so a rejected step leaves no file behind.
     check_later(directory_, particles_, "step ", index, time);
@@ -99,7 +105,7 @@ void SeriesWriter::write_step_files(
     // Data files first, then the collections that point to them.
     const std::string particles_file = numbered_file("particles", index);
     const std::string bonds_file = numbered_file("bonds", index);
-    write_particles_vtu(directory_ / particles_file, particles, ft);
+    write_particles_vtu(directory_ / particles_file, spheres);
     write_bonds(directory_ / bonds_file);
     particles_.add(time, particles_file);
     bonds_.add(time, bonds_file);

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "app/output/pvd_collection.hpp"
+#include "app/output/vtu_writer.hpp"
 #include "app/output/wall_mesh.hpp"
 #include "lib/state/bonds.hpp"
 #include "lib/state/particles.hpp"
@@ -52,12 +53,16 @@ class SeriesWriter {
                     const ForceTorque& ft, const Bonds& bonds,
                     const std::function<BondObservables()>& observe);
 
+    /// As above, the particles file from views (the output thread's copy, OutputThread) and the
+    /// bonds file's points from spheres.position.
+    void write_step(std::size_t index, double time, const SphereArrays& spheres, const Bonds& bonds,
+                    const std::function<BondObservables()>& observe);
+
     const std::filesystem::path& directory() const { return directory_; }
 
   private:
     /// The particles file, then write_bonds(path of the bonds file), then both collections.
-    void write_step_files(std::size_t index, double time, const Particles& particles,
-                          const ForceTorque& ft,
+    void write_step_files(std::size_t index, double time, const SphereArrays& spheres,
                           const std::function<void(const std::filesystem::path&)>& write_bonds);
 
     std::filesystem::path directory_;

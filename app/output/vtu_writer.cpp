@@ -20,6 +20,8 @@
 
 #include <climits>
 #include <cstddef>
+#include <cstring>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <system_error>
@@ -27,6 +29,7 @@
 #include <vector>
 
 #include "app/output/atomic_file.hpp"
+#include "app/output/vtu_stream.hpp"
 
 namespace fiberdem::app {
 namespace {
@@ -49,20 +52,10 @@ void check_fits_int(const std::filesystem::path& path, const char* what, std::si
     }
 }
 
-/// A view of `values`, not a copy (see vector_array).
-vtkSmartPointer<vtkDoubleArray> scalar_array(const char* name, const std::vector<double>& values) {
-    auto a = vtkSmartPointer<vtkDoubleArray>::New();
-    a->SetName(name);
-    a->SetNumberOfComponents(1);
-    if (!values.empty())
-        a->SetArray(const_cast<double*>(values.data()), static_cast<vtkIdType>(values.size()), 1);
-    return a;
-}
-
 /// A view of the engine's own array (a Vec3 is three packed doubles), not a copy: a series step
 /// of 50,000 spheres then needs no second copy of positions, velocities, forces and torques.
 /// The writer is done with it before the engine changes the values again.
-vtkSmartPointer<vtkDoubleArray> vector_array(const char* name, const std::vector<Vec3>& values) {
+vtkSmartPointer<vtkDoubleArray> vector_array(const char* name, std::span<const Vec3> values) {
     static_assert(sizeof(Vec3) == 3 * sizeof(double));
     auto a = vtkSmartPointer<vtkDoubleArray>::New();
     a->SetName(name);
@@ -74,49 +67,18 @@ vtkSmartPointer<vtkDoubleArray> vector_array(const char* name, const std::vector
     return a;
 }
 
-/// Quaternions as 4 components in the order w, x, y, z (Eigen stores x, y, z, w).
-vtkSmartPointer<vtkDoubleArray> quaternion_array(const char* name,
-                                                 const std::vector<Quat>& values) {
-    auto a = vtkSmartPointer<vtkDoubleArray>::New();
-    a->SetName(name);
-    a->SetNumberOfComponents(4);
-    a->SetNumberOfTuples(static_cast<vtkIdType>(values.size()));
-    for (std::size_t k = 0; k < values.size(); ++k) {
-        const Quat& q = values[k];
-        const double wxyz[4] = {q.w(), q.x(), q.y(), q.z()};
-        a->SetTypedTuple(static_cast<vtkIdType>(k), wxyz);
-    }
-    return a;
-}
-
-template <class T>
-vtkSmartPointer<vtkIntArray> int_array(const char* name, const std::vector<T>& values) {
+/// A view, as vector_array (int is 32 bits here: static_assert below).
+vtkSmartPointer<vtkIntArray> int_array(const char* name, std::span<const int> values) {
+    static_assert(sizeof(int) == sizeof(std::int32_t));
     auto a = vtkSmartPointer<vtkIntArray>::New();
     a->SetName(name);
     a->SetNumberOfComponents(1);
-    if constexpr (std::is_same_v<T, int>) {
-        if (!values.empty())  // a view, as scalar_array
-            a->SetArray(const_cast<int*>(values.data()), static_cast<vtkIdType>(values.size()), 1);
-        return a;
-    }
-    a->SetNumberOfTuples(static_cast<vtkIdType>(values.size()));
-    for (std::size_t k = 0; k < values.size(); ++k) {
-        a->SetValue(static_cast<vtkIdType>(k), static_cast<int>(values[k]));
-    }
+    if (!values.empty())
+        a->SetArray(const_cast<int*>(values.data()), static_cast<vtkIdType>(values.size()), 1);
     return a;
 }
 
-/// 0, 1, ..., n-1 as an int array.
-vtkSmartPointer<vtkIntArray> index_array(const char* name, std::size_t n) {
-    auto a = vtkSmartPointer<vtkIntArray>::New();
-    a->SetName(name);
-    a->SetNumberOfComponents(1);
-    a->SetNumberOfTuples(static_cast<vtkIdType>(n));
-    for (std::size_t k = 0; k < n; ++k) a->SetValue(static_cast<vtkIdType>(k), static_cast<int>(k));
-    return a;
-}
-
-vtkSmartPointer<vtkPoints> points_of(const std::vector<Vec3>& x) {
+vtkSmartPointer<vtkPoints> points_of(std::span<const Vec3> x) {
     auto points = vtkSmartPointer<vtkPoints>::New();
     points->SetDataTypeToDouble();  // Float64, so positions round-trip exactly
     if (!x.empty()) points->SetData(vector_array("Points", x));
@@ -191,7 +153,7 @@ void write_grid(const std::filesystem::path& path, vtkUnstructuredGrid* grid) {
     writer->SetDataModeToBinary();
     writer->SetCompressorTypeToZLib();
     // Level 1: most of the size gain of zlib (doubles compress little) at a fraction of level 5's
-    // time, which at one output per few steps is a visible share of a run.
+    // time.
     if (auto* zlib = vtkZLibDataCompressor::SafeDownCast(writer->GetCompressor()))
         zlib->SetCompressionLevel(1);
     writer->SetHeaderTypeToUInt64();
@@ -208,61 +170,90 @@ void write_grid(const std::filesystem::path& path, vtkUnstructuredGrid* grid) {
 
 }  // namespace
 
+SphereArrays sphere_arrays(const Particles& particles, const ForceTorque& ft) {
+    return {particles.position, particles.velocity,    particles.angular_velocity, ft.force,
+            ft.torque,          particles.orientation, particles.radius,           particles.mass,
+            particles.fiber_id, particles.fixed};
+}
+
 void write_particles_vtu(const std::filesystem::path& path, const Particles& particles,
                          const ForceTorque& ft) {
+    write_particles_vtu(path, sphere_arrays(particles, ft));
+}
+
+void write_particles_vtu(const std::filesystem::path& path, const SphereArrays& s) {
     // Every array must have one entry per sphere.
-    const std::size_t n = particles.size();
+    const std::size_t n = s.position.size();
     check_fits_int(path, "spheres", n);
-    check_length(path, "particles.velocity", particles.velocity.size(), n, "sphere");
-    check_length(path, "particles.angular_velocity", particles.angular_velocity.size(), n,
-                 "sphere");
-    check_length(path, "particles.orientation", particles.orientation.size(), n, "sphere");
-    check_length(path, "particles.radius", particles.radius.size(), n, "sphere");
-    check_length(path, "particles.mass", particles.mass.size(), n, "sphere");
-    check_length(path, "particles.fiber_id", particles.fiber_id.size(), n, "sphere");
-    check_length(path, "particles.fixed", particles.fixed.size(), n, "sphere");
-    check_length(path, "force", ft.force.size(), n, "sphere");
-    check_length(path, "torque", ft.torque.size(), n, "sphere");
+    check_length(path, "particles.velocity", s.velocity.size(), n, "sphere");
+    check_length(path, "particles.angular_velocity", s.angular_velocity.size(), n, "sphere");
+    check_length(path, "particles.orientation", s.orientation.size(), n, "sphere");
+    check_length(path, "particles.radius", s.radius.size(), n, "sphere");
+    check_length(path, "particles.mass", s.mass.size(), n, "sphere");
+    check_length(path, "particles.fiber_id", s.fiber_id.size(), n, "sphere");
+    check_length(path, "particles.fixed", s.fixed.size(), n, "sphere");
+    check_length(path, "force", s.force.size(), n, "sphere");
+    check_length(path, "torque", s.torque.size(), n, "sphere");
 
-    vtkNew<vtkUnstructuredGrid> grid;
-    grid->SetPoints(points_of(particles.position));
-
+    // Written as a stream from the arrays themselves (app/output/vtu_stream.hpp): no copy.
+    static_assert(sizeof(Vec3) == 3 * sizeof(double));
+    const auto doubles = [](std::span<const Vec3> v) {
+        return std::span<const double>(v.empty() ? nullptr : v.front().data(), 3 * v.size());
+    };
+    const auto iota = [](std::int32_t start) {
+        return [start](std::size_t first, std::size_t count, void* out) {
+            auto* o = static_cast<std::int32_t*>(out);
+            for (std::size_t k = 0; k < count; ++k)
+                o[k] = start + static_cast<std::int32_t>(first + k);
+        };
+    };
+    VtuStream file(path, n, n);
+    file.begin("PointData");
+    file.array("id", VtuStream::Type::int32, 1, n, iota(0));
+    file.array("fiber_id", s.fiber_id);
+    file.array("radius", 1, s.radius);
+    file.array("mass", 1, s.mass);
+    file.array("fixed", s.fixed);
+    file.array("velocity", 3, doubles(s.velocity));
+    file.array("angular_velocity", 3, doubles(s.angular_velocity));
+    file.array("force", 3, doubles(s.force));
+    file.array("torque", 3, doubles(s.torque));
+    // w, x, y, z (Eigen stores x, y, z, w).
+    file.array("orientation", VtuStream::Type::float64, 4, 4 * n,
+               [&](std::size_t first, std::size_t count, void* out) {
+                   auto* o = static_cast<double*>(out);
+                   for (std::size_t k = first; k < first + count; ++k) {
+                       const Quat& q = s.orientation[k / 4];
+                       const std::size_t c = k % 4;
+                       *o++ = c == 0 ? q.w() : c == 1 ? q.x() : c == 2 ? q.y() : q.z();
+                   }
+               });
+    file.end("PointData");
+    file.begin("CellData");
+    file.end("CellData");
+    file.begin("Points");
+    file.array("Points", 3, doubles(s.position));  // Float64: positions round-trip exactly
+    file.end("Points");
     // One vertex cell per sphere, on its own point.
-    vtkNew<vtkCellArray> cells;
-    cells->Use32BitStorage();  // ids fit (check_fits_int): half the memory of 64-bit cells
-    cells->AllocateExact(static_cast<vtkIdType>(n), static_cast<vtkIdType>(n));
-    for (std::size_t k = 0; k < n; ++k) {
-        const vtkIdType id = static_cast<vtkIdType>(k);
-        cells->InsertNextCell(1, &id);
-    }
-    grid->SetCells(VTK_VERTEX, cells);
-
-    vtkPointData* data = grid->GetPointData();
-    data->AddArray(index_array("id", n));
-    data->AddArray(int_array("fiber_id", particles.fiber_id));
-    data->AddArray(scalar_array("radius", particles.radius));
-    data->AddArray(scalar_array("mass", particles.mass));
-    vtkNew<vtkUnsignedCharArray> fixed;
-    fixed->SetName("fixed");
-    fixed->SetNumberOfComponents(1);
-    fixed->SetNumberOfTuples(static_cast<vtkIdType>(n));
-    for (std::size_t k = 0; k < n; ++k) {
-        fixed->SetValue(static_cast<vtkIdType>(k), particles.fixed[k]);
-    }
-    data->AddArray(fixed);
-    data->AddArray(vector_array("velocity", particles.velocity));
-    data->AddArray(vector_array("angular_velocity", particles.angular_velocity));
-    data->AddArray(vector_array("force", ft.force));
-    data->AddArray(vector_array("torque", ft.torque));
-    data->AddArray(quaternion_array("orientation", particles.orientation));
-
-    write_grid(path, grid);
+    file.begin("Cells");
+    file.array("connectivity", VtuStream::Type::int32, 1, n, iota(0));
+    file.array("offsets", VtuStream::Type::int32, 1, n, iota(1));
+    file.array(
+        "types", VtuStream::Type::uint8, 1, n,
+        [](std::size_t, std::size_t count, void* out) { std::memset(out, VTK_VERTEX, count); });
+    file.end("Cells");
+    file.commit();
 }
 
 void write_bonds_vtu(const std::filesystem::path& path, const Particles& particles,
                      const Bonds& bonds, const BondObservables& observables) {
+    write_bonds_vtu(path, std::span<const Vec3>(particles.position), bonds, observables);
+}
+
+void write_bonds_vtu(const std::filesystem::path& path, std::span<const Vec3> position,
+                     const Bonds& bonds, const BondObservables& observables) {
     // The bond arrays agree with each other, the observables with their list of bonds.
-    const std::size_t n = particles.size();
+    const std::size_t n = position.size();
     const std::size_t n_bonds = bonds.size();
     const std::size_t n_listed = observables.bond.size();
     check_fits_int(path, "spheres", n);
@@ -279,47 +270,67 @@ void write_bonds_vtu(const std::filesystem::path& path, const Particles& particl
     check_length(path, "observables.strain", observables.strain.size(), n_listed, "listed bond");
     check_length(path, "observables.energy", observables.energy.size(), n_listed, "listed bond");
 
-    vtkNew<vtkUnstructuredGrid> grid;
-    grid->SetPoints(points_of(particles.position));
-
     // One line per listed bond, between the two sphere centres (point id = sphere id).
-    vtkNew<vtkCellArray> cells;
-    cells->Use32BitStorage();
-    cells->AllocateExact(static_cast<vtkIdType>(n_listed), static_cast<vtkIdType>(2 * n_listed));
     for (std::size_t k = 0; k < n_listed; ++k) {
         const std::int32_t b = observables.bond[k];
-        const std::string which =
-            "observables.bond[" + std::to_string(k) + "] = " + std::to_string(b);
+        // The message only when it is needed: a string per bond would cost more than the rest.
+        const auto which = [&] {
+            return "observables.bond[" + std::to_string(k) + "] = " + std::to_string(b);
+        };
         if (b < 0 || static_cast<std::size_t>(b) >= n_bonds) {
-            throw std::runtime_error(path.string() + ": " + which + " is not a bond index (" +
+            throw std::runtime_error(path.string() + ": " + which() + " is not a bond index (" +
                                      std::to_string(n_bonds) + " bonds)");
         }
         if (!bonds.intact[b]) {
-            throw std::runtime_error(path.string() + ": " + which + " is a broken bond");
+            throw std::runtime_error(path.string() + ": " + which() + " is a broken bond");
         }
         const std::int32_t i = bonds.i[b];
         const std::int32_t j = bonds.j[b];
         if (i < 0 || j < 0 || static_cast<std::size_t>(i) >= n ||
             static_cast<std::size_t>(j) >= n) {
-            throw std::runtime_error(path.string() + ": " + which + " joins spheres " +
+            throw std::runtime_error(path.string() + ": " + which() + " joins spheres " +
                                      std::to_string(i) + " and " + std::to_string(j) + " of " +
                                      std::to_string(n));
         }
-        const vtkIdType ends[2] = {i, j};
-        cells->InsertNextCell(2, ends);
     }
-    grid->SetCells(VTK_LINE, cells);
 
-    vtkCellData* data = grid->GetCellData();
-    data->AddArray(int_array("bond_id", observables.bond));
-    data->AddArray(scalar_array("normal_force", observables.normal_force));
-    data->AddArray(scalar_array("shear_force", observables.shear_force));
-    data->AddArray(scalar_array("bending_moment", observables.bending_moment));
-    data->AddArray(scalar_array("twist_moment", observables.twist_moment));
-    data->AddArray(scalar_array("strain", observables.strain));
-    data->AddArray(scalar_array("energy", observables.energy));
-
-    write_grid(path, grid);
+    VtuStream file(path, n, n_listed);
+    file.begin("PointData");
+    file.end("PointData");
+    file.begin("CellData");
+    file.array("bond_id", observables.bond);
+    file.array("normal_force", 1, observables.normal_force);
+    file.array("shear_force", 1, observables.shear_force);
+    file.array("bending_moment", 1, observables.bending_moment);
+    file.array("twist_moment", 1, observables.twist_moment);
+    file.array("strain", 1, observables.strain);
+    file.array("energy", 1, observables.energy);
+    file.end("CellData");
+    file.begin("Points");
+    file.array("Points", 3,
+               std::span<const double>(position.empty() ? nullptr : position.front().data(),
+                                       3 * position.size()));
+    file.end("Points");
+    file.begin("Cells");
+    file.array("connectivity", VtuStream::Type::int32, 1, 2 * n_listed,
+               [&](std::size_t first, std::size_t count, void* out) {
+                   auto* o = static_cast<std::int32_t*>(out);
+                   for (std::size_t k = first; k < first + count; ++k) {
+                       const std::int32_t b = observables.bond[k / 2];
+                       *o++ = k % 2 == 0 ? bonds.i[b] : bonds.j[b];
+                   }
+               });
+    file.array("offsets", VtuStream::Type::int32, 1, n_listed,
+               [](std::size_t first, std::size_t count, void* out) {
+                   auto* o = static_cast<std::int32_t*>(out);
+                   for (std::size_t k = 0; k < count; ++k)
+                       o[k] = static_cast<std::int32_t>(2 * (first + k + 1));
+               });
+    file.array(
+        "types", VtuStream::Type::uint8, 1, n_listed,
+        [](std::size_t, std::size_t count, void* out) { std::memset(out, VTK_LINE, count); });
+    file.end("Cells");
+    file.commit();
 }
 
 void write_walls_vtu(const std::filesystem::path& path, const WallMesh& walls) {

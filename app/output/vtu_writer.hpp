@@ -1,17 +1,32 @@
 #pragma once
 // VTK XML unstructured-grid (.vtu) writers for spheres, bonds and walls (DESIGN.md §6). Files are
-// binary, appended, zlib-compressed (the appended data base64-encoded, which meshio reads
-// reliably), with Float64 points and real arrays (so doubles round-trip exactly) and Int32 integer
-// arrays. Each is replaced atomically (written to "<path>.tmp", then renamed), so a .vtu that
-// exists is complete. No VTK type appears here: VTK stays inside vtu_writer.cpp.
+// binary, inline (base64), zlib-compressed where zlib finds something (app/output/vtu_stream.hpp),
+// with Float64 points and real arrays (so doubles round-trip exactly) and Int32 integer arrays.
+// Each is replaced atomically (written to "<path>.tmp", then renamed), so a .vtu that exists is
+// complete. No VTK type appears here: VTK stays inside the .cpp files.
 
+#include <cstdint>
 #include <filesystem>
+#include <span>
 
 #include "app/output/wall_mesh.hpp"
 #include "lib/state/bonds.hpp"
 #include "lib/state/particles.hpp"
 
 namespace fiberdem::app {
+
+/// The arrays of a particles file, one entry per sphere: views of the engine's arrays or of a
+/// copy (the output thread's, app/output/output_thread.hpp).
+struct SphereArrays {
+    std::span<const Vec3> position, velocity, angular_velocity, force, torque;
+    std::span<const Quat> orientation;
+    std::span<const double> radius, mass;
+    std::span<const std::int32_t> fiber_id;
+    std::span<const std::uint8_t> fixed;
+};
+
+/// Views of `particles` and `ft`.
+SphereArrays sphere_arrays(const Particles& particles, const ForceTorque& ft);
 
 /// Writes one VTK_VERTEX per sphere, at its centre x [m]. Point data, one tuple per sphere:
 /// `id` (int, the sphere index), `fiber_id` (int), `radius` [m], `mass` [kg], `fixed` (uint8, 1 if
@@ -21,6 +36,8 @@ namespace fiberdem::app {
 /// or the file cannot be written.
 void write_particles_vtu(const std::filesystem::path& path, const Particles& particles,
                          const ForceTorque& ft);
+/// As above, from views (their lengths are checked as the arrays' are above).
+void write_particles_vtu(const std::filesystem::path& path, const SphereArrays& spheres);
 
 /// Writes the bond network: the points are all sphere centres x [m] (so point id = sphere id) and
 /// there is one VTK_LINE (i, j) per bond listed in `observables.bond`, in that order. Cell data:
@@ -29,6 +46,9 @@ void write_particles_vtu(const std::filesystem::path& path, const Particles& par
 /// `energy` [J]. Throws std::runtime_error naming `path` if the observables' arrays differ in
 /// length, a listed bond is out of range or broken, or the file cannot be written.
 void write_bonds_vtu(const std::filesystem::path& path, const Particles& particles,
+                     const Bonds& bonds, const BondObservables& observables);
+/// As above, with the points from `position` [m] (one per sphere).
+void write_bonds_vtu(const std::filesystem::path& path, std::span<const Vec3> position,
                      const Bonds& bonds, const BondObservables& observables);
 
 /// Writes the wall triangles (VTK_TRIANGLE) with cell data `wall_id` (int). Vertices in [m].

@@ -352,6 +352,63 @@ TEST_CASE("vtu writer: files are inline binary, base64 and zlib-compressed, 64-b
     CHECK(text.find("format=\"ascii\"") == std::string::npos);
 }
 
+TEST_CASE("vtu writer: many blocks, stored and compressed, read back exactly") {
+    // 20,000 spheres: every array spans several 32 KiB blocks, the last one partial. Doubles
+    // that zlib cannot shrink (an LCG's bits) are stored, constant radii and masses and the
+    // ids compressed: each must read back bit for bit.
+    const fs::path dir = fresh_dir("blocks");
+    Particles p;
+    std::uint64_t state = 12345;
+    const auto noise = [&] {
+        state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+        return static_cast<double>(state >> 11) * 0x1.0p-53 - 0.5;
+    };
+    const std::size_t n = 20000;
+    for (std::size_t k = 0; k < n; ++k) {
+        const std::size_t i = p.add(Vec3(noise(), noise(), noise()), 5e-4, 1000.0,
+                                    static_cast<std::int32_t>(k / 20), 0);
+        p.velocity[i] = Vec3(noise(), noise(), noise());
+        p.angular_velocity[i] = Vec3(noise(), 0.0, noise());
+        p.orientation[i] = Quat(noise(), noise(), noise(), noise()).normalized();
+        p.fixed[i] = k % 7 == 0;
+    }
+    ForceTorque ft;
+    ft.reset(n);
+    for (std::size_t k = 0; k < n; ++k) {
+        ft.force[k] = Vec3(noise(), noise(), noise());
+        ft.torque[k] = Vec3(noise(), noise(), 0.0);
+    }
+    write_particles_vtu(dir / "particles.vtu", p, ft);
+    check_particles_file(dir / "particles.vtu", p, ft);
+    // The noise (17 doubles per sphere) cannot shrink: the file holds at least its base64. The
+    // file as written raw would hold 4/3 of 186 bytes per sphere (21 doubles, 4 ints, 2 bytes);
+    // the constant and integer arrays (radius, mass, ids, fibers, cells: 34 bytes) shrink to
+    // under half, the two zero components (16 bytes) at worst are stored.
+    const double noise_bytes = 4.0 / 3.0 * 17 * 8 * n;
+    const double file_bytes = static_cast<double>(fs::file_size(dir / "particles.vtu"));
+    CHECK(file_bytes > noise_bytes);
+    CHECK(file_bytes < 4.0 / 3.0 * (17 * 8 + 16 + 17) * n);
+
+    Bonds bonds;
+    BondObservables o;
+    for (std::size_t k = 0; k + 1 < n; ++k) {
+        bonds.i.push_back(static_cast<std::int32_t>(k));
+        bonds.j.push_back(static_cast<std::int32_t>(k + 1));
+        bonds.intact.push_back(k % 5 != 3);
+        if (!bonds.intact.back()) continue;
+        o.bond.push_back(static_cast<std::int32_t>(k));
+        for (auto* v : {&o.normal_force, &o.shear_force, &o.bending_moment, &o.twist_moment,
+                        &o.strain, &o.energy})
+            v->push_back(noise());
+    }
+    bonds.rest_of.assign(bonds.i.size(), 0);
+    bonds.rests.resize(1);
+    bonds.kind.assign(bonds.i.size(), 0);
+    bonds.kinds.resize(1);
+    write_bonds_vtu(dir / "bonds.vtu", p, bonds, o);
+    check_bonds_file(dir / "bonds.vtu", p, bonds, o);
+}
+
 TEST_CASE("vtu writer: a file that cannot be written throws an error naming its path") {
     const fs::path dir = fresh_dir("unwritable");
     const fs::path path = dir / "missing_subdir" / "particles.vtu";

@@ -17,6 +17,7 @@ add_executable(lib_tests
   wall/mesh_wall_test.cpp
   integrate/velocity_verlet_test.cpp
   parallel_test.cpp
+  team_size_test.cpp
   simulation_team_test.cpp
 )
 target_link_libraries(lib_tests PRIVATE fiberdem_lib fiberdem_catch_main fiberdem_warnings)

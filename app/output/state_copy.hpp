@@ -1,0 +1,38 @@
+#pragma once
+// What the output thread writes of one state (app/output/output_thread.hpp): a copy of the
+// arrays that the time loop changes. The spheres' radius, mass, fiber and fixed flag never
+// change in a run, so the files take them from the engine's own arrays, which the loop only
+// reads: the copy is what a state costs in memory on top of the run.
+
+#include "app/output/vtu_writer.hpp"
+#include "lib/state/bonds.hpp"
+#include "lib/state/particles.hpp"
+
+namespace fiberdem::app {
+
+struct StateCopy {
+    /// position, velocity, angular_velocity and orientation (what observe_bonds reads); the
+    /// other arrays stay empty.
+    Particles moving;
+    ForceTorque ft;
+    /// The bonds as they are: their intact flags change when they break.
+    Bonds bonds;
+
+    StateCopy(const Particles& p, const ForceTorque& forces, const Bonds& b) : bonds(b) {
+        moving.position = p.position;
+        moving.velocity = p.velocity;
+        moving.angular_velocity = p.angular_velocity;
+        moving.orientation = p.orientation;
+        ft.force = forces.force;
+        ft.torque = forces.torque;
+    }
+
+    /// The particles file's arrays: the copy's, and those of `constant` that no step changes.
+    SphereArrays spheres(const Particles& constant) const {
+        return {moving.position,   moving.velocity,    moving.angular_velocity, ft.force,
+                ft.torque,         moving.orientation, constant.radius,         constant.mass,
+                constant.fiber_id, constant.fixed};
+    }
+};
+
+}  // namespace fiberdem::app
