@@ -206,12 +206,18 @@ RunStatus run_scene(const RunOptions& opt) {
     double output_seconds = 0.0;
     // The files of a state are written on a thread of their own from a copy, while the loop
     // goes on; an error there comes back here at the next output (or at the end).
-    // --sync-output writes them here, from the engine's arrays (no copy, the same bytes).
-    OutputThread output_thread(!opt.sync_output);
+    // --sync-output writes them here, from the engine's arrays (no copy, the same bytes), and
+    // so does a run whose copy would take more than output_copy_budget: the copy costs about
+    // 220 bytes per sphere on top of the run's 300-370 (1e6 spheres: 533 against 366).
+    constexpr std::size_t output_copy_budget = std::size_t{128} << 20;
+    const bool sync_output =
+        opt.sync_output ||
+        StateCopy::bytes(model.particles.size(), model.bonds.size()) > output_copy_budget;
+    OutputThread output_thread(!sync_output);
     auto output = [&]() {
         const auto t0 = Clock::now();
         const std::size_t index = output_index++;
-        if (opt.sync_output) {
+        if (sync_output) {
             if (walls.moving()) writer.write_walls_step(index, sim.time(), walls.at(sim.time()));
             writer.write_step(index, sim.time(), sim.particles(), sim.forces(), model.bonds, [&]() {
                 return observe_bonds(sim.particles(), model.bonds, model.bending);

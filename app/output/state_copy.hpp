@@ -4,6 +4,9 @@
 // change in a run, so the files take them from the engine's own arrays, which the loop only
 // reads: the copy is what a state costs in memory on top of the run.
 
+#include <cstddef>
+#include <cstdint>
+
 #include "app/output/vtu_writer.hpp"
 #include "lib/state/bonds.hpp"
 #include "lib/state/particles.hpp"
@@ -25,6 +28,15 @@ struct StateCopy {
         moving.orientation = p.orientation;
         ft.force = forces.force;
         ft.torque = forces.torque;
+    }
+
+    /// Bytes a copy of `spheres` and `bonds` holds, with the bond observables that the output
+    /// thread makes from it (BondObservables: an index and six doubles per intact bond).
+    static std::size_t bytes(std::size_t spheres, std::size_t bonds) {
+        const std::size_t per_sphere = 5 * sizeof(Vec3) + sizeof(Quat);
+        const std::size_t per_bond = 3 * sizeof(std::int32_t) + sizeof(std::uint32_t) + 1 +
+                                     sizeof(std::int32_t) + 6 * sizeof(double);
+        return spheres * per_sphere + bonds * per_bond;
     }
 
     /// The particles file's arrays: the copy's, and those of `constant` that no step changes.
