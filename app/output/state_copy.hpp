@@ -31,11 +31,11 @@ struct StateCopy {
     }
 
     /// Bytes a copy of `spheres` and `bonds` holds, with the bond observables that the output
-    /// thread makes from it (BondObservables: an index and six doubles per intact bond).
+    /// thread makes from it (BondObservables: an index and six doubles per intact bond). The
+    /// bonds' copy is about 25 bytes each (sphere indices, rest length, shape and kind, flag).
     static std::size_t bytes(std::size_t spheres, std::size_t bonds) {
         const std::size_t per_sphere = 5 * sizeof(Vec3) + sizeof(Quat);
-        const std::size_t per_bond = 3 * sizeof(std::int32_t) + sizeof(std::uint32_t) + 1 +
-                                     sizeof(std::int32_t) + 6 * sizeof(double);
+        const std::size_t per_bond = 25 + sizeof(std::int32_t) + 6 * sizeof(double);
         return spheres * per_sphere + bonds * per_bond;
     }
 

@@ -109,8 +109,9 @@ struct FourBonds {
         bonds.i = {0, 1, 3, 2};
         bonds.j = {1, 2, 4, 3};
         bonds.intact = {1, 0, 1, 1};
-        bonds.rest_of.assign(4, 0);
-        bonds.rests.resize(1);
+        bonds.shape_of.assign(4, 0);
+        bonds.s_0.assign(4, 1e-3);
+        bonds.shapes.resize(1);
         bonds.kind.assign(4, 0);
         bonds.kinds.resize(1);
         observables.bond = {3, 0, 2};
@@ -401,8 +402,9 @@ TEST_CASE("vtu writer: many blocks, stored and compressed, read back exactly") {
                         &o.strain, &o.energy})
             v->push_back(noise());
     }
-    bonds.rest_of.assign(bonds.i.size(), 0);
-    bonds.rests.resize(1);
+    bonds.shape_of.assign(bonds.i.size(), 0);
+    bonds.s_0.assign(bonds.i.size(), 1e-3);
+    bonds.shapes.resize(1);
     bonds.kind.assign(bonds.i.size(), 0);
     bonds.kinds.resize(1);
     write_bonds_vtu(dir / "bonds.vtu", p, bonds, o);
