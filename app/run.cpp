@@ -208,7 +208,7 @@ RunStatus run_scene(const RunOptions& opt) {
     // goes on; an error there comes back here at the next output (or at the end).
     // --sync-output writes them here, from the engine's arrays (no copy, the same bytes), and
     // so does a run whose copy would take more than output_copy_budget: the copy costs about
-    // 220 bytes per sphere on top of the run's 300-370 (1e6 spheres: 533 against 366).
+    // 230 bytes per sphere on top of the run's 300-370 (1e6 spheres: 533 against 366).
     constexpr std::size_t output_copy_budget = std::size_t{128} << 20;
     const bool sync_output =
         opt.sync_output ||
