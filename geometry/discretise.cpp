@@ -1,5 +1,6 @@
 #include "geometry/discretise.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -14,6 +15,11 @@ namespace {
 /// gives exactly its vertices and keeps its last sphere. Such a chord is s_0 to this tolerance;
 /// all other chords are s_0 to round-off.
 constexpr double vertex_tolerance = 1e-9;
+/// ... or within this fraction of the largest coordinate: a coordinate written with 9
+/// significant digits is off by up to 5e-9 of itself, so a chord between two of them by up to
+/// 2 sqrt(3) 5e-9 of the largest (1.7e-8). Curve files from other tools carry 9-12 digits; a
+/// fiber far from the origin would otherwise lose its last sphere to the rounding.
+constexpr double coordinate_rounding = 2e-8;
 
 /// Fit::length: the last centre lands on the curve end to this fraction of the curve length.
 constexpr double fit_tolerance = 1e-12;
@@ -38,6 +44,8 @@ class Polyline {
           arc_(n_segments_ + 1, 0.0) {
         for (std::size_t k = 0; k < n_segments_; ++k)
             arc_[k + 1] = arc_[k] + (end(k) - start(k)).norm();
+        for (const Vec3& x : curve.points)
+            largest_ = std::max(largest_, x.lpNorm<Eigen::Infinity>());
     }
 
     std::size_t n_segments() const { return n_segments_; }
@@ -77,7 +85,8 @@ class Polyline {
             const bool extension = open_extension && k + 1 == n_segments_;
             const double r_end = (b - from.x).norm();
             // The extended walk of the fit skips the vertex tolerance, which would make it jump.
-            if (!extended && std::abs(r_end - s) <= vertex_tolerance * s) {
+            if (!extended && std::abs(r_end - s) <=
+                                 std::max(vertex_tolerance * s, coordinate_rounding * largest_)) {
                 return Position{k, 1.0, b};
             }
             if (dd == 0.0 || (!extension && r_end <= s)) continue;  // no exit on this segment
@@ -103,6 +112,7 @@ class Polyline {
     const Centreline& curve_;
     std::size_t n_segments_;
     std::vector<double> arc_;  ///< arc length at the start of each segment, then the total [m]
+    double largest_ = 0.0;     ///< largest |coordinate| of a vertex [m]
 };
 
 /// The centres of a plain walk with spacing s (Fit::spacing).

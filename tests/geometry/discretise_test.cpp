@@ -2,6 +2,7 @@
 
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <sstream>
 
 using namespace fiberdem;
 using namespace fiberdem::geometry;
@@ -90,6 +91,34 @@ TEST_CASE("discretise: a polyline with vertices s_0 apart gives exactly its vert
         CHECK(chain.spacing == s_0);
         CHECK(chain.velocities.empty());
         CHECK(chain.frames.size() == points.size());
+    }
+}
+
+TEST_CASE(
+    "discretise: a polyline s_0 apart written with 9 or 12 significant digits keeps every vertex") {
+    // A curved fiber far from the origin, its vertices exactly s_0 apart, then rounded as other
+    // tools write them: each chord is off by up to ~1e-8 of the coordinates (9 digits), 1e-5 of
+    // s_0 here, and the last vertex may fall short of the last cut.
+    const double s_0 = 1.0e-3, R = 0.02;
+    const Vec3 origin(0.731, -0.412, 0.259);
+    const double dphi = 2.0 * std::asin(0.5 * s_0 / R);  // chord exactly s_0
+    for (const int digits : {9, 12}) {
+        std::vector<Vec3> points;
+        for (int k = 0; k <= 40; ++k) {
+            const Vec3 x = origin + Vec3(R * std::cos(k * dphi), R * std::sin(k * dphi), 0.0);
+            Vec3 rounded;
+            for (int c = 0; c < 3; ++c) {
+                std::ostringstream text;
+                text.precision(digits);
+                text << x[c];
+                rounded[c] = std::stod(text.str());
+            }
+            points.push_back(rounded);
+        }
+        INFO(digits << " digits");
+        const SphereChain chain = discretise(curve_of(points), s_0);
+        REQUIRE(chain.centres.size() == points.size());
+        for (std::size_t k = 0; k < points.size(); ++k) CHECK(chain.centres[k] == points[k]);
     }
 }
 
