@@ -11,6 +11,8 @@ add_library(fiberdem_app STATIC
   fiber_source.cpp
   run.cpp
   run_report.cpp
+  run_limits.cpp
+  output/run_folder.cpp
   cli.cpp
   output/vtu_writer.cpp
   output/pvd_collection.cpp

@@ -1,11 +1,14 @@
 #include "app/build_model.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <optional>
 #include <sstream>
 
 #include "app/fiber_source.hpp"
+#include "app/run_limits.hpp"
+#include "geometry/mesh_query.hpp"
 #include "geometry/overlap.hpp"
 #include "geometry/triangle_mesh.hpp"
 #include "lib/bond/bond_creation.hpp"
@@ -18,8 +21,17 @@ namespace fiberdem::app {
 
 namespace {
 
+constexpr double inf_count = std::numeric_limits<double>::infinity();
+
 std::string where(const Scene& scene, const FiberSpec& f) {
     return scene.file.string() + ": " + f.key;
+}
+
+std::string count_text(double n) {
+    std::ostringstream s;
+    s.precision(6);
+    s << n;
+    return s.str();
 }
 
 // Adds one discretised chain as spheres of the group's radius and material; returns its record.
@@ -72,15 +84,38 @@ Model build_model(const Scene& scene) {
         m.mesh_wall_material.push_back(w.material);
     }
 
+    // What the machine can hold, as spheres (with their bonds): a source is refused from its
+    // counts before its spheres or copies are allocated (app/run_limits.hpp).
+    const std::optional<double> available = available_memory();
+    const double max_spheres =
+        available ? *available / (bytes_per_sphere + bytes_per_bond) : inf_count;
     for (std::size_t s = 0; s < scene.fibers.size(); ++s) {
         const FiberSpec& spec = scene.fibers[s];
+        const double copies_n = copy_count(spec.copies);
+        const double placed = static_cast<double>(m.particles.size());
+        const auto refuse = [&](const std::string& what, double per_copy) {
+            const double n = placed + per_copy * copies_n;
+            const std::string message =
+                check_memory(where(scene, spec) + ": " + what +
+                                 (copies_n > 1 ? " x " + count_text(copies_n) + " copies" : ""),
+                             estimate_memory(n, n), available)
+                    .value_or(where(scene, spec) + ": too many spheres");
+            throw SceneError(message);
+        };
         // Curve file or gmsh file, by extension (app/fiber_source.hpp).
         std::vector<SourceFiber> fibers;
         try {
-            fibers = read_fiber_source(spec);
+            fibers = read_fiber_source(spec, (max_spheres - placed) / copies_n);
+        } catch (const geometry::SphereCountError& e) {
+            refuse(e.what(), e.spheres);
         } catch (const geometry::GeometryError& e) {
             throw SceneError(where(scene, spec) + ": " + e.what());
         }
+        double per_copy = 0.0;
+        for (const SourceFiber& f : fibers) per_copy += static_cast<double>(f.chain.centres.size());
+        if (placed + per_copy * copies_n > max_spheres)
+            refuse(count_text(per_copy) + " spheres per copy", per_copy);
+        m.memory = estimate_memory(placed + per_copy * copies_n, placed + per_copy * copies_n);
         for (const SourceFiber& f : fibers) {
             const FiberGroupSpec group = group_properties(spec, f.group);
             const FiberMaterial& fm = scene.materials[std::size_t(group.material)].fiber;
@@ -163,9 +198,83 @@ Model build_model(const Scene& scene) {
             m.walls.push_back(rectangle_wall(w.point, w.normal, w.axis, w.half_u, w.half_v,
                                              m.contact_materials[w.material], motion));
     }
+    check_wall_overlaps(scene, m);
+    m.memory = estimate_memory(static_cast<double>(m.particles.size()),
+                               static_cast<double>(m.bonds.size()));
     m.particles.shrink_to_fit();
     m.bonds.shrink_to_fit();
     return m;
+}
+
+void check_wall_overlaps(const Scene& scene, Model& model) {
+    const Particles& p = model.particles;
+    std::size_t plane = 0, mesh = 0, touching = 0;
+    double worst = 0.0;  // the largest overlap below the limit, / radius
+    const auto sphere_name = [&](std::size_t i) {
+        const FiberRecord& f = model.fibers[static_cast<std::size_t>(p.fiber_id[i])];
+        return "sphere " + std::to_string(i - f.first) + " of fiber '" + f.label + "'";
+    };
+    const auto fail = [&](std::size_t i, const WallSpec& w, const std::string& what) {
+        std::ostringstream msg;
+        msg.precision(6);
+        msg << scene.file.string() << ": " << sphere_name(i) << " (centre [" << p.position[i].x()
+            << ", " << p.position[i].y() << ", " << p.position[i].z() << "] m, radius "
+            << p.radius[i] << " m) " << what << " " << w.key
+            << " at the start: move the fiber or the wall (a start overlap of at most "
+            << 100.0 * wall_overlap_limit << " % of the radius is allowed)";
+        throw SceneError(msg.str());
+    };
+    for (const WallSpec& w : scene.walls) {
+        if (w.type == WallSpec::Type::mesh) {
+            const geometry::MeshQuery query(model.mesh_walls[mesh++]);
+            for (std::size_t i = 0; i < p.size(); ++i) {
+                const double r = p.radius[i];
+                if (query.closer_than(p.position[i], (1.0 - wall_overlap_limit) * r))
+                    fail(i, w, "overlaps the mesh wall by more than 1 % of its radius:");
+                if (query.closer_than(p.position[i], r)) {
+                    ++touching;
+                    worst = std::max(worst, wall_overlap_limit);
+                }
+            }
+            continue;
+        }
+        const PlaneWall& wall = model.walls[plane++];
+        for (std::size_t i = 0; i < p.size(); ++i) {
+            const Vec3 d = p.position[i] - wall.point;
+            const double h = d.dot(wall.normal);  // height above the plane [m]
+            double distance = h;
+            if (wall.bounded()) {
+                const Vec3 v_axis = wall.normal.cross(wall.axis);
+                const double u = std::clamp(d.dot(wall.axis), -wall.half_u, wall.half_u);
+                const double v = std::clamp(d.dot(v_axis), -wall.half_v, wall.half_v);
+                distance = (d - u * wall.axis - v * v_axis).norm();
+            } else if (h < 0.0) {
+                std::ostringstream what;
+                what.precision(6);
+                what << "has its centre " << -h << " m behind the plane of";
+                fail(i, w, what.str());
+            }
+            const double overlap = (p.radius[i] - distance) / p.radius[i];
+            if (overlap > wall_overlap_limit) {
+                std::ostringstream what;
+                what.precision(3);
+                what << "overlaps by " << 100.0 * overlap << " % of its radius";
+                fail(i, w, what.str());
+            }
+            if (overlap > 1e-6) {  // not the round-off of a placement
+                ++touching;
+                worst = std::max(worst, overlap);
+            }
+        }
+    }
+    if (touching > 0) {
+        std::ostringstream note;
+        note.precision(3);
+        note << touching << " sphere(s) start overlapping a wall, by up to " << 100.0 * worst
+             << " % of the radius (at most " << 100.0 * wall_overlap_limit
+             << " % is allowed: a settled state)";
+        model.notes.push_back(note.str());
+    }
 }
 
 namespace {

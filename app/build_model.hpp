@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "app/run_limits.hpp"
 #include "app/scene.hpp"
 #include "lib/force/force_term.hpp"
 #include "lib/state/bonds.hpp"
@@ -37,11 +38,24 @@ struct Model {
     std::vector<ContactMaterial> contact_materials;  ///< by material index
     std::vector<std::string> notes;                  ///< what discretisation adjusted or dropped
     bool bending = true;
-    bool damping = true;  ///< any nonzero bond damping ratio
+    bool damping = true;    ///< any nonzero bond damping ratio
+    MemoryEstimate memory;  ///< of the model while it runs (app/run_limits.hpp)
 };
 
-/// Builds spheres and bonds. Throws SceneError naming the scene key and the geometry problem.
+/// Builds spheres and bonds. Throws SceneError naming the scene key and the geometry problem;
+/// a source whose sphere count (from its curve lengths / spacing and its copies, before they
+/// are allocated) needs more memory than the machine has available; a sphere that starts
+/// behind a plane wall or overlapping a wall by more than wall_overlap_limit of its radius.
 Model build_model(const Scene& scene);
+
+/// The largest overlap with a wall a sphere may start with, as a fraction of its radius: a
+/// settled state exported from a run touches its walls by a little (reported as a note).
+inline constexpr double wall_overlap_limit = 0.01;
+
+/// Throws SceneError for a sphere of `model` whose centre is behind a plane wall or which
+/// overlaps a wall (plane, rectangle or mesh) by more than wall_overlap_limit of its radius,
+/// naming the fiber, the sphere and the wall; adds a note for smaller overlaps.
+void check_wall_overlaps(const Scene& scene, Model& model);
 
 /// The force terms of the scene, each only when needed: bonds when there are any, gravity when
 /// g != 0, sphere–sphere contacts when two unbonded spheres can meet (sphere_contacts_needed),

@@ -1,12 +1,51 @@
 #include "app/cli.hpp"
 
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <iostream>
+#include <string>
 
 #include "app/run.hpp"
 #include "app/verify/verify.hpp"
+#include "lib/parallel.hpp"
 
 namespace fiberdem::app {
+
+namespace {
+
+// Option checks whose messages say what is valid (CLI11's PositiveNumber accepts nan and prints
+// the range of a double).
+const CLI::Validator whole_number_at_least_one(
+    [](std::string& text) {
+        std::size_t end = 0;
+        long long n = 0;
+        try {
+            n = std::stoll(text, &end);
+        } catch (const std::exception&) {
+            end = 0;
+        }
+        if (end == 0 || end != text.size() || n < 1)
+            return "must be a whole number >= 1, not " + text;
+        return std::string();
+    },
+    "INT>=1");
+
+const CLI::Validator finite_positive(
+    [](std::string& text) {
+        std::size_t end = 0;
+        double x = 0.0;
+        try {
+            x = std::stod(text, &end);
+        } catch (const std::exception&) {
+            end = 0;
+        }
+        if (end == 0 || end != text.size() || !std::isfinite(x) || !(x > 0.0))
+            return "must be a finite number > 0, not " + text;
+        return std::string();
+    },
+    "NUMBER>0");
+
+}  // namespace
 
 int main_cli(int argc, char** argv) {
     CLI::App cli{"fiberdem: flexible fibers in the discrete element method"};
@@ -24,15 +63,19 @@ int main_cli(int argc, char** argv) {
         ->check(CLI::ExistingFile);
     run_cmd->add_option("--out,-o", out, "output directory (default: out/<scene folder name>)");
     run_cmd->add_flag("--dry-run", run.dry_run, "print the pipeline and time step, write nothing");
-    run_cmd->add_option("--steps", steps, "number of steps (overrides simulation.duration)")
-        ->check(CLI::PositiveNumber);
+    run_cmd->add_flag("--overwrite", run.overwrite,
+                      "replace the earlier run in --out once this run completes");
+    CLI::Option* steps_opt =
+        run_cmd->add_option("--steps", steps, "number of steps (overrides simulation.duration)")
+            ->check(whole_number_at_least_one);
     run_cmd
         ->add_option("--duration", duration, "simulated time [s] (overrides simulation.duration)")
-        ->check(CLI::PositiveNumber);
+        ->check(finite_positive)
+        ->excludes(steps_opt);
     run_cmd->add_flag("--quiet,-q", quiet, "no progress line");
     int threads = 0;
     run_cmd->add_option("--threads,-j", threads, "threads of the time loop (default: all cores)")
-        ->check(CLI::PositiveNumber);
+        ->check(whole_number_at_least_one);
     run_cmd->add_flag("--profile", run.profile,
                       "time each part of the step (bonds, contacts, walls, neighbour search, "
                       "integration, output) and print the shares");
@@ -54,7 +97,8 @@ int main_cli(int argc, char** argv) {
     try {
         cli.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
-        return cli.exit(e);
+        // --help and --version end with 0; every parse error with 2, as a bad scene does.
+        return cli.exit(e) == 0 ? 0 : static_cast<int>(RunStatus::bad_input);
     }
 
     if (*run_cmd) {
@@ -65,6 +109,11 @@ int main_cli(int argc, char** argv) {
         if (duration > 0) run.duration = duration;
         run.progress = !quiet;
         if (threads > 0) run.threads = threads;
+        if (threads > available_cores())
+            std::cerr << "warning: --threads " << threads << " is more than the "
+                      << available_cores()
+                      << " cores available: the threads share cores and wait for each other "
+                         "at every step, which makes the run much slower\n";
         try {
             return static_cast<int>(run_scene(run));
         } catch (const std::exception& e) {

@@ -34,17 +34,44 @@ FiberGroupSpec group_properties(const FiberSpec& spec, std::size_t g) {
     return p;
 }
 
-std::vector<SourceFiber> read_fiber_source(const FiberSpec& spec) {
+double copy_count(const CopiesSpec& copies) {
+    switch (copies.kind) {
+        case CopiesSpec::Kind::lattice:
+            return static_cast<double>(copies.lattice[0]) * copies.lattice[1] * copies.lattice[2];
+        case CopiesSpec::Kind::random:
+            return static_cast<double>(copies.count);
+        case CopiesSpec::Kind::none:
+            break;
+    }
+    return 1.0;
+}
+
+std::vector<SourceFiber> read_fiber_source(const FiberSpec& spec, double max_spheres) {
     std::vector<SourceFiber> fibers;
     if (geometry::is_gmsh_file(spec.file)) {
         std::vector<geometry::GmshGroupRequest> requests;
-        for (const FiberGroupSpec& g : spec.groups) requests.push_back({g.name, g.spacing, g.fit});
+        for (const FiberGroupSpec& g : spec.groups)
+            requests.push_back({g.name, g.spacing, g.fit, max_spheres});
         for (auto& f : geometry::read_gmsh_fibers(spec.file, requests, spec.placement.scale)) {
             fibers.push_back(SourceFiber{std::move(f.chain), f.request, std::move(f.label)});
         }
     } else {
-        for (geometry::Centreline curve : geometry::read_curve_file(spec.file)) {
+        std::vector<geometry::Centreline> curves = geometry::read_curve_file(spec.file);
+        // The count before discretising: each chord of s_0 takes at least s_0 of the polyline.
+        double spheres = 0.0;
+        for (geometry::Centreline& curve : curves) {
             for (Vec3& x : curve.points) x *= spec.placement.scale;
+            double length = 0.0;
+            for (std::size_t k = 1; k < curve.points.size(); ++k)
+                length += (curve.points[k] - curve.points[k - 1]).norm();
+            spheres += length / spec.spacing + 1.0;
+        }
+        if (spheres > max_spheres) {
+            std::ostringstream what;
+            what << spec.file.string() << " at spacing " << spec.spacing << " m";
+            throw geometry::SphereCountError(what.str(), spheres);
+        }
+        for (geometry::Centreline& curve : curves) {
             SourceFiber f;
             f.chain = geometry::discretise(curve, spec.spacing, spec.fit);
             f.label = curve.label;

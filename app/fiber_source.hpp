@@ -3,6 +3,7 @@
 // .geo/.msh, by extension), scaled, discretised per physical group, rotated and translated;
 // and the rigid motions of its copies (lattice, or random with overlap rejection).
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -26,8 +27,15 @@ FiberGroupSpec group_properties(const FiberSpec& spec, std::size_t g);
 
 /// Reads and discretises every fiber of the source: the geometry is scaled before
 /// discretisation (spacing and radius are not scaled), then rotated and translated. Throws
-/// geometry::GeometryError naming the file and the curve.
-std::vector<SourceFiber> read_fiber_source(const FiberSpec& spec);
+/// geometry::GeometryError naming the file and the curve; geometry::SphereCountError, before
+/// discretising, when the curves would give more than `max_spheres` spheres (curve length /
+/// spacing + 1 each).
+std::vector<SourceFiber> read_fiber_source(
+    const FiberSpec& spec, double max_spheres = std::numeric_limits<double>::infinity());
+
+/// How many copies of the source the scene asks for (1 without copies), as a double: a lattice
+/// of 1000^3 is counted, never allocated.
+double copy_count(const CopiesSpec& copies);
 
 /// The rigid motions of the source's copies: the identity alone without copies; lattice
 /// offsets; or random copies placed off every sphere in `placed`, the planes (half-spaces),

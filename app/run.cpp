@@ -12,8 +12,10 @@
 
 #include "app/build_model.hpp"
 #include "app/output/energy_csv.hpp"
+#include "app/output/run_folder.hpp"
 #include "app/output/series_writer.hpp"
 #include "app/output/wall_mesh.hpp"
+#include "app/run_limits.hpp"
 #include "app/run_report.hpp"
 #include "lib/bond/bond_term.hpp"
 #include "lib/contact/sphere_contact_term.hpp"
@@ -97,9 +99,9 @@ class Progress {
     double last_ = -1.0;
 };
 
-}  // namespace
-
-RunStatus run_scene(const RunOptions& opt) {
+/// run_scene once the output folder is planned; `lock` is set once it writes into the folder.
+RunStatus run_planned(const RunOptions& opt, const OutFolder& plan,
+                      std::optional<FolderLock>& lock) {
     const auto t_setup = Clock::now();
     Scene scene;
     Model model;
@@ -133,10 +135,21 @@ RunStatus run_scene(const RunOptions& opt) {
         // Nothing limits the step (free spheres under gravity): resolve the output interval.
         dt = scene.simulation.duration / 1000.0;
     }
-    const long steps = opt.steps
-                           ? *opt.steps
-                           : static_cast<long>(std::ceil(scene.simulation.duration / dt - 1e-9));
+    if (const auto error = check_time_step(scene, dt, gov, opt.steps)) {
+        std::cerr << "error: " << *error << "\n";
+        return RunStatus::bad_input;
+    }
+    // The first whole step at or after the duration, at least one.
+    const long steps =
+        opt.steps
+            ? *opt.steps
+            : std::max(1L, static_cast<long>(std::ceil(scene.simulation.duration / dt - 1e-9)));
 
+    if (const auto error =
+            check_representable(scene, model.particles, static_cast<double>(steps) * dt)) {
+        std::cerr << "error: " << *error << "\n";
+        return RunStatus::bad_input;
+    }
     set_thread_count(opt.threads.value_or(available_cores()));
     Simulation sim(model.particles, std::move(terms), dt, energy_floor(scene, model));
     if (opt.dry_run) {
@@ -145,13 +158,19 @@ RunStatus run_scene(const RunOptions& opt) {
     }
     print_pipeline(std::cerr, scene, model, sim, limits, dt, steps);
 
-    // Output goes to OUT.partial and is renamed to OUT when the run ends, so that a directory
-    // named OUT is always complete.
+    // Output goes to OUT.partial, locked against a second run, and is renamed to OUT when the
+    // run ends, so that a directory named OUT is always complete (app/output/run_folder.hpp).
     namespace fs = std::filesystem;
-    const fs::path final_dir = opt.out;
-    const fs::path dir = final_dir.string() + ".partial";
-    std::error_code ec;
-    fs::remove_all(dir, ec);
+    try {
+        lock.emplace(open_partial(plan));
+    } catch (const OutFolderError& e) {
+        std::cerr << "error: " << e.what() << "\n";
+        return RunStatus::bad_input;
+    } catch (const OutputError& e) {
+        std::cerr << "error: " << e.what() << "\n";
+        return RunStatus::failed;
+    }
+    const fs::path dir = plan.partial;
     SeriesWriter writer(dir);
     const WallMesh walls = wall_surfaces(scene, model);
     // Fixed walls: one walls.vtu at t = 0. Moving walls: a walls file at every output step.
@@ -163,6 +182,7 @@ RunStatus run_scene(const RunOptions& opt) {
                                               "elastic",
                                               "gravity",
                                               "dissipated",
+                                              "broken_bond_energy",
                                               "total",
                                               "momentum_x",
                                               "momentum_y",
@@ -194,6 +214,7 @@ RunStatus run_scene(const RunOptions& opt) {
     info["bonds"] = model.bonds.size();
     info["fibers"] = model.fibers.size();
     info["notes"] = model.notes;
+    info["memory_estimate_bytes"] = model.memory.bytes;
     info["steps_planned"] = steps;
     info["status"] = "running";
     write_json(dir / "run.json", info);
@@ -214,6 +235,7 @@ RunStatus run_scene(const RunOptions& opt) {
                                    e.elastic,
                                    e.external,
                                    e.dissipated,
+                                   e.broken_bonds,
                                    e.total(),
                                    mom.linear.x(),
                                    mom.linear.y(),
@@ -234,9 +256,7 @@ RunStatus run_scene(const RunOptions& opt) {
     const double setup_seconds = seconds_since(t_setup);
     output();
     // Outputs every output_every steps: output times are exact multiples of dt.
-    const double interval = scene.simulation.output_interval;
-    const long output_every =
-        interval > 0 ? std::max(1L, std::lround(interval / dt)) : std::numeric_limits<long>::max();
+    const long output_every = app::output_every(scene.simulation.output_interval, dt, steps);
     Progress progress(opt.progress, steps);
     if (opt.profile) sim.enable_profile();
     // Work counters for the performance report: bond and contact evaluations over the run.
@@ -301,15 +321,52 @@ RunStatus run_scene(const RunOptions& opt) {
     write_json(dir / "run.json", info);
     if (opt.profile) print_profile(std::cerr, info["performance"]);
 
-    fs::remove_all(final_dir, ec);
-    fs::rename(dir, final_dir);
     if (status == RunStatus::diverged) {
+        const RunPlacement placed = place_diverged(plan);
         std::cerr << "error: " << failure << "\n";
+        if (!placed.message.empty()) std::cerr << "error: " << placed.message << "\n";
         return status;
     }
+    const RunPlacement placed = commit_completed(plan);
+    if (!placed.message.empty()) std::cerr << "note: " << placed.message << "\n";
     std::cerr << "done      " << sim.steps() << " steps in " << fmt(loop_seconds) << " s, "
-              << output_index << " outputs in " << final_dir.string() << "\n";
+              << output_index << " outputs in " << placed.folder.string() << "\n";
     return status;
+}
+
+}  // namespace
+
+RunStatus run_scene(const RunOptions& opt) {
+    // The output folder is checked before anything is read or written.
+    OutFolder plan;
+    if (!opt.dry_run) {
+        try {
+            plan = plan_out_folder(opt.out, opt.scene, opt.overwrite);
+        } catch (const OutFolderError& e) {
+            std::cerr << "error: " << e.what() << "\n";
+            return RunStatus::bad_input;
+        }
+    }
+    std::optional<FolderLock> lock;
+    try {
+        return run_planned(opt, plan, lock);
+    } catch (const std::exception& e) {
+        if (!lock) throw;
+        // A write failed (a full disk, a folder removed under the run) or memory ran out: the
+        // run stops; what it wrote stays in DIR.partial, an earlier run in DIR is untouched.
+        try {
+            std::ifstream in(plan.partial / "run.json");
+            nlohmann::json info = nlohmann::json::parse(in);
+            info["status"] = "failed";
+            info["error"] = e.what();
+            write_json(plan.partial / "run.json", info);
+        } catch (const std::exception&) {
+            // The record cannot be updated either; the message says what happened.
+        }
+        std::cerr << "error: " << e.what() << "\n"
+                  << "error: the run stopped; " << place_failed(plan).message << "\n";
+        return RunStatus::failed;
+    }
 }
 
 }  // namespace fiberdem::app

@@ -14,6 +14,7 @@ struct RunOptions {
     std::optional<double> duration;  ///< overrides simulation.duration [s]
     bool progress = true;            ///< progress line on stderr when it is a terminal
     std::optional<int> threads;      ///< threads of the time loop (default: all cores)
+    bool overwrite = false;          ///< replace an earlier run in `out` once this one completes
     bool profile = false;            ///< time each part of the step and report the shares
 };
 

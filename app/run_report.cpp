@@ -5,6 +5,7 @@
 #include <ostream>
 #include <sstream>
 
+#include "app/run_limits.hpp"
 #include "lib/parallel.hpp"
 
 namespace fiberdem::app {
@@ -138,6 +139,11 @@ void print_pipeline(std::ostream& os, const Scene& scene, const Model& model, co
         os << "  mesh wall " << w << ": " << model.mesh_walls[w].triangles.size() << " triangles, "
            << model.mesh_walls[w].vertices.size() << " vertices\n";
     os << "bounds    [" << box.lo.transpose() << "] .. [" << box.hi.transpose() << "] m\n";
+    const std::optional<double> available = available_memory();
+    os << "memory    about " << format_bytes(model.memory.bytes) << " estimated for "
+       << model.particles.size() << " spheres and " << model.bonds.size() << " bonds ("
+       << bytes_per_sphere << " B per sphere, " << bytes_per_bond << " B per bond); "
+       << (available ? format_bytes(*available) : std::string("unknown")) << " available\n";
     for (const auto& note : model.notes) os << "note      " << note << "\n";
     os << "pipeline\n";
     for (const auto& term : sim.terms())

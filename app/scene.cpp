@@ -635,6 +635,11 @@ class SceneParser {
         if (std::filesystem::is_directory(status)) {
             fail_value(key, *t.get(name), file.string() + " is a directory, not a geometry file");
         }
+        // A device or a pipe (/dev/zero, /dev/stdin) would be read for ever.
+        if (!std::filesystem::is_regular_file(status)) {
+            fail_value(key, *t.get(name),
+                       file.string() + " is not a regular file (a device, pipe or socket)");
+        }
         return file;
     }
 

@@ -35,6 +35,9 @@ print(c[0], c[1] if len(c) > 1 else c[0])')
 loop_seconds() {  # binary threads [core]
     local pin=()
     [ $# -gt 2 ] && pin=(taskset -c "$3")
+    # A new folder each time: fiberdem refuses to write into an earlier run's (the binaries
+    # compared may predate --overwrite).
+    rm -rf "$out/run"
     "${pin[@]}" "$1" run "$scene" --threads "$2" --steps "$steps" --out "$out/run" 2>&1 |
         awk '$1 == "done" { print $5 }'
 }

@@ -204,6 +204,10 @@ class Fiberdem:
 
     def run(self, scene_file, rundir, steps, threads, profile):
         out = rundir / "out"
+        # The bench's own folder of an earlier repetition: fiberdem refuses to write into a
+        # run's folder without --overwrite, which older binaries do not know.
+        if out.exists():
+            shutil.rmtree(out)
         cmd = [str(self.path), "run", str(scene_file), "--out", str(out), "--steps", str(steps),
                "--quiet"]
         if threads is not None:

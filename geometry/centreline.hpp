@@ -14,6 +14,13 @@ struct GeometryError : std::runtime_error {
     using std::runtime_error::runtime_error;
 };
 
+/// Curves that would give more spheres than the caller allows, found before discretising them.
+struct SphereCountError : GeometryError {
+    SphereCountError(const std::string& message, double spheres)
+        : GeometryError(message), spheres(spheres) {}
+    double spheres;  ///< the estimated sphere count (an upper bound: length / spacing + 1 each)
+};
+
 /// The error for a curve that holds too few spheres at spacing s_0: shorter than one spacing,
 /// folding back within one, or a ring of fewer than three (n_centres: the spheres it held).
 GeometryError too_short_error(const std::string& label, double L, double s_0, bool closed,

@@ -315,6 +315,7 @@ std::vector<GmshFiber> read_gmsh_fibers(const std::filesystem::path& file,
                 throw GeometryError(where + ": no 1D line elements (is the file meshed in 1D?)");
             }
             const std::vector<Chain> chains = chains_of(set, where, mesh);
+            double spheres = 0.0;  // estimated, for request.max_spheres
             for (std::size_t c = 0; c < chains.size(); ++c) {
                 const Chain& chain = chains[c];
                 ParametricCurve curve;
@@ -323,6 +324,16 @@ std::vector<GmshFiber> read_gmsh_fibers(const std::filesystem::path& file,
                 for (std::size_t k = 0; k < chain.edges.size(); ++k) {
                     const CurvePiece& p = set.forward[chain.edges[k]];
                     curve.pieces.push_back(chain.reversed[k] ? reversed(p) : p);
+                }
+                // Sampled at its pieces' own resolution: the count is known before a fine
+                // spacing allocates it.
+                spheres +=
+                    curve_length(curve, std::numeric_limits<double>::infinity()) / request.spacing +
+                    1.0;
+                if (spheres > request.max_spheres) {
+                    std::ostringstream what;
+                    what << curve.label << " at spacing " << request.spacing << " m";
+                    throw SphereCountError(what.str(), spheres);
                 }
                 GmshFiber fiber;
                 fiber.chain = discretise(curve, request.spacing, request.fit);

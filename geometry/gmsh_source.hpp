@@ -11,6 +11,7 @@
 // (branching) are an error that names the group and the point (the node for a mesh).
 
 #include <filesystem>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,9 @@ struct GmshGroupRequest {
     std::string name;
     double spacing = 0.0;  ///< s_0 [m] (after scaling) > 0
     Fit fit = Fit::spacing;
+    /// Most spheres the request's curves may give together: over it, SphereCountError is
+    /// thrown before a curve is discretised (its length from a coarse sampling / spacing).
+    double max_spheres = std::numeric_limits<double>::infinity();
 };
 
 struct GmshFiber {

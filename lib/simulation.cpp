@@ -34,6 +34,7 @@ Simulation::Simulation(Particles& p, std::vector<std::unique_ptr<ForceTerm>> ter
     energy_.kinetic = kinetic_energy(p_);
     energy_.elastic = e.potential;
     energy_.external = e.external;
+    energy_.broken_bonds = e.released;
     dissipation_power_ = e.dissipation;
     work_power_ = e.work;
     initial_total_ = energy_.total();
@@ -246,6 +247,8 @@ void Simulation::step(bool then_step) {
     momentum_ = motion.momentum;
     energy_.elastic = e.potential;
     energy_.external = e.external;
+    // A bond that breaks takes its stored energy with it (it is gone, not dissipated).
+    energy_.broken_bonds += e.released;
     // Trapezoidal rule on the dissipation power keeps the balance second order.
     energy_.dissipated += 0.5 * dt_ * (dissipation_power_ + e.dissipation);
     dissipation_power_ = e.dissipation;

@@ -14,13 +14,14 @@
 namespace fiberdem {
 
 struct EnergyBalance {
-    double kinetic = 0.0;     ///< translation + rotation [J]
-    double elastic = 0.0;     ///< stored in bonds and contacts [J]
-    double external = 0.0;    ///< gravitational potential [J]
-    double dissipated = 0.0;  ///< integrated dissipation since t = 0 [J]
-    double work = 0.0;        ///< work done on the spheres by moving walls since t = 0 [J]
-    /// Conserved to O(dt^2): kinetic + elastic + external + dissipated - work.
-    double total() const { return kinetic + elastic + external + dissipated - work; }
+    double kinetic = 0.0;       ///< translation + rotation [J]
+    double elastic = 0.0;       ///< stored in bonds and contacts [J]
+    double external = 0.0;      ///< gravitational potential [J]
+    double dissipated = 0.0;    ///< integrated dissipation since t = 0 [J]
+    double work = 0.0;          ///< work done on the spheres by moving walls since t = 0 [J]
+    double broken_bonds = 0.0;  ///< energy the bonds stored when they broke, since t = 0 [J]
+    /// Conserved to O(dt^2): kinetic + elastic + external + dissipated + broken_bonds - work.
+    double total() const { return kinetic + elastic + external + dissipated + broken_bonds - work; }
 };
 
 struct Momentum {

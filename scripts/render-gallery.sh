@@ -71,7 +71,7 @@ for name in "${names[@]}"; do
   log=$out/$name.log
   mkdir -p "$out"
   t0=$(date +%s.%N)
-  if ! "$exe" run "$dir/scene.toml" --out "$out/$name" -q "${run_args[@]}" >"$log" 2>&1; then
+  if ! "$exe" run "$dir/scene.toml" --out "$out/$name" --overwrite -q "${run_args[@]}" >"$log" 2>&1; then
     printf '%-22s %8s %8s %9s  %s\n' "$name" - - - "run failed: see $log"
     failed=1
     continue

@@ -6,5 +6,6 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 name=${1:-cantilever}
 "$root/scripts/install-deps.sh"
 "$root/scripts/build.sh"
-"$root/build/fiberdem" run "$root/examples/$name/scene.toml" --out "$root/out/$name"
+# --overwrite: a second call replaces the earlier run of the example.
+"$root/build/fiberdem" run "$root/examples/$name/scene.toml" --out "$root/out/$name" --overwrite
 echo "Open $root/out/$name/particles.pvd and bonds.pvd in ParaView."

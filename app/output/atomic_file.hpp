@@ -3,8 +3,11 @@
 // its final path and renamed over it only once complete, so a reader (ParaView, a post-processing
 // script, a crashed run's survivor) never sees a half-written file under the final name.
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <filesystem>
-#include <fstream>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -33,21 +36,30 @@ inline void commit_tmp_file(const std::filesystem::path& tmp, const std::filesys
 }
 
 /// Writes `contents` to `path` atomically (tmp + rename). Throws std::runtime_error naming `path`
-/// if the file cannot be opened or written.
+/// and the system's reason (e.g. "No space left on device") if the file cannot be opened,
+/// written or closed; the temporary is then removed and an earlier `path` is left as it was.
 inline void write_text_file_atomically(const std::filesystem::path& path,
                                        std::string_view contents) {
     const std::filesystem::path tmp = tmp_path_for(path);
-    {
-        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-        if (!out) throw std::runtime_error(path.string() + ": cannot open " + tmp.string());
-        out.write(contents.data(), static_cast<std::streamsize>(contents.size()));
-        out.close();
-        if (!out) {
-            std::error_code ignored;
-            std::filesystem::remove(tmp, ignored);
-            throw std::runtime_error(path.string() + ": cannot write " + tmp.string());
+    const auto fail = [&](const char* what, int error) {
+        std::error_code ignored;
+        std::filesystem::remove(tmp, ignored);
+        throw std::runtime_error(path.string() + ": cannot " + what + " " + tmp.string() + ": " +
+                                 std::generic_category().message(error));
+    };
+    const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+    if (fd < 0) fail("open", errno);
+    for (std::size_t done = 0; done < contents.size();) {
+        const ssize_t n = ::write(fd, contents.data() + done, contents.size() - done);
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0) {
+            const int error = n < 0 ? errno : EIO;
+            ::close(fd);
+            fail("write", error);
         }
+        done += static_cast<std::size_t>(n);
     }
+    if (::close(fd) != 0) fail("close", errno);
     commit_tmp_file(tmp, path);
 }
 

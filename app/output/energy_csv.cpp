@@ -1,6 +1,8 @@
 #include "app/output/energy_csv.hpp"
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <stdexcept>
 #include <utility>
 
@@ -18,13 +20,17 @@ EnergyCsv::EnergyCsv(std::filesystem::path path, std::vector<std::string> column
     }
 
     out_.open(path_, std::ios::out | std::ios::trunc);
-    if (!out_) throw std::runtime_error(path_.string() + ": cannot open for writing");
+    if (!out_)
+        throw std::runtime_error(path_.string() +
+                                 ": cannot open for writing: " + std::strerror(errno));
     for (std::size_t c = 0; c < columns_.size(); ++c) {
         if (c > 0) out_ << ',';
         out_ << columns_[c];
     }
     out_ << '\n' << std::flush;
-    if (!out_) throw std::runtime_error(path_.string() + ": cannot write the header");
+    if (!out_)
+        throw std::runtime_error(path_.string() +
+                                 ": cannot write the header: " + std::strerror(errno));
 }
 
 void EnergyCsv::row(const std::vector<double>& values) {
@@ -44,7 +50,8 @@ void EnergyCsv::row(const std::vector<double>& values) {
     line += '\n';
     out_.write(line.data(), static_cast<std::streamsize>(line.size()));
     out_.flush();
-    if (!out_) throw std::runtime_error(path_.string() + ": cannot write a row");
+    if (!out_)
+        throw std::runtime_error(path_.string() + ": cannot write a row: " + std::strerror(errno));
 }
 
 }  // namespace fiberdem::app

@@ -165,11 +165,9 @@ void append_vtk_error(vtkObject*, unsigned long, void* client_data, void* call_d
     *errors += message;
 }
 
-/// Writes `grid` to `path` as binary, appended, zlib-compressed VTK XML, through
-/// "<path>.tmp" and a rename. Throws std::runtime_error naming `path`, with VTK's own messages.
+/// Writes `grid` to `path` as inline binary, zlib-compressed VTK XML, through "<path>.tmp" and a
+/// rename. Throws std::runtime_error naming `path`, with VTK's own messages or the system's.
 void write_grid(const std::filesystem::path& path, vtkUnstructuredGrid* grid) {
-    const std::filesystem::path tmp = tmp_path_for(path);
-
     // VTK's errors go to an observer rather than the console, so they reach the exception.
     std::string vtk_errors;
     vtkNew<vtkCallbackCommand> on_error;
@@ -178,7 +176,9 @@ void write_grid(const std::filesystem::path& path, vtkUnstructuredGrid* grid) {
 
     vtkNew<vtkXMLUnstructuredGridWriter> writer;
     writer->AddObserver(vtkCommand::ErrorEvent, on_error);
-    writer->SetFileName(tmp.string().c_str());
+    // VTK writes into memory and fiberdem writes the file with checked calls: VTK 9.2's own file
+    // path aborts the process when the disk fills (a double free in DeletePositionArrays).
+    writer->WriteToOutputStringOn();
     writer->SetInputData(grid);
     // The pipeline's own report of the failure ("returned failure for request" and a dump of
     // the request) repeats the writer's error; it is dropped rather than printed.
@@ -197,13 +197,11 @@ void write_grid(const std::filesystem::path& path, vtkUnstructuredGrid* grid) {
     writer->SetHeaderTypeToUInt64();
     const int ok = writer->Write();
     if (ok != 1 || writer->GetErrorCode() != vtkErrorCode::NoError) {
-        std::error_code ignored;
-        std::filesystem::remove(tmp, ignored);
         std::string reason = error_code_name(writer->GetErrorCode());
         if (!vtk_errors.empty()) reason += ": " + vtk_errors;
         throw std::runtime_error(path.string() + ": cannot write VTU file (" + reason + ")");
     }
-    commit_tmp_file(tmp, path);
+    write_text_file_atomically(path, writer->GetOutputString());
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 #include "lib/bond/bond_term.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <sstream>
 
 #include "lib/bond/bond_lanes.hpp"
@@ -30,9 +31,9 @@ struct OwnSpheres {
 /// torques; the energy and a break when the lower sphere is its own (the bond's owner).
 class BondSink {
   public:
-    BondSink(const Bonds& bonds, ForceTorque& ft, OwnSpheres own, BondPartials& out,
-             std::vector<std::uint32_t>& broken)
-        : bonds_(bonds), ft_(ft), own_(own), out_(out), broken_(broken) {}
+    BondSink(const Particles& p, const Bonds& bonds, bool bending, ForceTorque& ft, OwnSpheres own,
+             BondPartials& out, std::vector<std::uint32_t>& broken)
+        : p_(p), bonds_(bonds), bending_(bending), ft_(ft), own_(own), out_(out), broken_(broken) {}
     BondSink(const BondSink&) = delete;
     ~BondSink() { store(); }
 
@@ -49,28 +50,54 @@ class BondSink {
         }
         const std::int32_t lo = i < j ? i : j;
         if (!own_.holds(lo)) return;
-        // The block's running sum stays in a register while its bonds follow one another; it is
-        // the same sum, bond by bond in bond order, as adding into out.energy each time.
+        TermEnergy& sum = block_sum(lo);
+        sum.potential += energy;
+        sum.dissipation += dissipation;
+    }
+    /// A bond that breaks (s > s_max): marked after the team, and the energy it held booked as
+    /// released (rare: the scalar kernel, whatever the lanes). Verlet's half kicks applied its
+    /// force up to the middle of the step that ends here: it held the mean of its energy in this
+    /// state and in the last one (x - v dt, turned back by omega dt), to O(dt^2).
+    void breaks(std::size_t b) {
+        const std::int32_t lo = std::min(bonds_.i[b], bonds_.j[b]);
+        if (!own_.holds(lo)) return;
+        broken_.push_back(static_cast<std::uint32_t>(b));
+        BondCoefficients c = bonds_.coeff(b);
+        c.s_max = std::numeric_limits<double>::infinity();
+        const BondEnds now = gather(p_, bonds_.i[b], bonds_.j[b]);
+        BondEnds last = now;
+        const double dt = out_.dt;
+        last.x_i -= dt * now.v_i;
+        last.x_j -= dt * now.v_j;
+        last.q_i = quat_from_rotation_vector(-dt * now.omega_i) * now.q_i;
+        last.q_j = quat_from_rotation_vector(-dt * now.omega_j) * now.q_j;
+        const auto energy = [&](const BondEnds& e) {
+            return bending_ ? evaluate<true, false, false>(c, bonds_.rest(b), e).energy
+                            : evaluate<false, false, false>(c, bonds_.rest(b), e).energy;
+        };
+        block_sum(lo).released += 0.5 * (energy(now) + energy(last));
+    }
+
+  private:
+    /// The running sum of the block of sphere `lo`: it stays in a register while the block's
+    /// bonds follow one another, the same sum, bond by bond in bond order, as adding into
+    /// out.energy each time.
+    TermEnergy& block_sum(std::int32_t lo) {
         const std::size_t k = static_cast<std::size_t>(lo) / parallel_block;
         if (k != block_) {
             store();
             block_ = k;
             sum_ = out_.energy[k];
         }
-        sum_.potential += energy;
-        sum_.dissipation += dissipation;
+        return sum_;
     }
-    void breaks(std::size_t b) const {
-        const std::int32_t lo = std::min(bonds_.i[b], bonds_.j[b]);
-        if (own_.holds(lo)) broken_.push_back(static_cast<std::uint32_t>(b));
-    }
-
-  private:
     void store() {
         if (block_ != none) out_.energy[block_] = sum_;
     }
     static constexpr std::size_t none = ~std::size_t{0};
+    const Particles& p_;
     const Bonds& bonds_;
+    bool bending_;
     ForceTorque& ft_;
     OwnSpheres own_;
     BondPartials& out_;
@@ -146,7 +173,7 @@ class CohesionFiberBondTerm final : public TeamForceTerm {
         return s.str();
     }
 
-    void prepare(const Particles& p, const StepContext&) override {
+    void prepare(const Particles& p, const StepContext& ctx) override {
         const std::size_t team = team_size_for(p.size());
         if (schedule_.spheres != p.size() || schedule_.team != team ||
             schedule_.cut_version != team_cut().version) {
@@ -154,6 +181,7 @@ class CohesionFiberBondTerm final : public TeamForceTerm {
             held_ = {schedule_.read_by_others(bonds_), team, schedule_.cut_version};
         }
         partials_.prepare(p.size(), team);
+        partials_.dt = ctx.dt;
     }
     /// The blocks of the spheres that a thread's bond groups read in another thread's range:
     /// for fibers in sphere order, the blocks on either side of each range boundary.
@@ -207,7 +235,7 @@ void accumulate_bond_forces_team(const Particles& p, const Bonds& bonds,
     const BondSchedule own = fits ? BondSchedule{} : BondSchedule::of(bonds, p.size(), team.size);
     const auto& runs = (fits ? schedule : own).runs[team.index];
     BondSink sink(
-        bonds, ft,
+        p, bonds, Bending, ft,
         OwnSpheres{static_cast<std::uint32_t>(first), static_cast<std::uint32_t>(last - first)},
         out, out.broken[team.index]);
     for (const auto& [g_begin, g_end] : runs)

@@ -18,6 +18,7 @@ namespace fiberdem {
 struct BondPartials {
     BlockSums<TermEnergy> energy;  ///< total(): the energy, in block order
     std::vector<std::vector<std::uint32_t>> broken;
+    double dt = 0.0;  ///< the step that led to this state [s], for the energy of a break
 
     /// Before the team: zeroes the sums for `spheres` spheres and a team of `team`.
     void prepare(std::size_t spheres, std::size_t team);

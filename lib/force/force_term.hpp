@@ -26,12 +26,14 @@ struct TermEnergy {
         0.0;                ///< power its dashpots and friction dissipate [W] (see ContactResult)
     double external = 0.0;  ///< potential of an external field (gravity) [J]
     double work = 0.0;      ///< power prescribed motions (moving walls) put into the spheres [W]
+    double released = 0.0;  ///< energy stored in the bonds that broke in this evaluation [J]
 
     TermEnergy& operator+=(const TermEnergy& o) {
         potential += o.potential;
         dissipation += o.dissipation;
         external += o.external;
         work += o.work;
+        released += o.released;
         return *this;
     }
 };

@@ -39,3 +39,12 @@ add_executable(fiber_source_tests fiber_source_test.cpp)
 target_link_libraries(fiber_source_tests PRIVATE fiberdem_app fiberdem_catch_main fiberdem_warnings)
 catch_discover_tests(fiber_source_tests)
 # --- end fiber_source_tests ----------------------------------------------------------------------
+
+# --- run_folder_tests, run_limits_tests: --out rules and the lock; dt, steps, memory (issue 19)
+add_executable(run_folder_tests run_folder_test.cpp)
+target_link_libraries(run_folder_tests PRIVATE fiberdem_app fiberdem_catch_main fiberdem_warnings)
+catch_discover_tests(run_folder_tests)
+add_executable(run_limits_tests run_limits_test.cpp)
+target_link_libraries(run_limits_tests PRIVATE fiberdem_app fiberdem_catch_main fiberdem_warnings)
+catch_discover_tests(run_limits_tests)
+# --- end run_folder_tests, run_limits_tests ------------------------------------------------------

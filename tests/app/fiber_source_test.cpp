@@ -189,14 +189,14 @@ copies = { random = 30, box = [[0.0, 0.0, 0.0], [0.02, 0.02, 0.01]], seed = 3 }
 
 [[walls]]
 type = "plane"
-point = [0.0, 0.0, 0.003]
+point = [0.0, 0.0, 0.001]
 normal = [0.0, 0.0, 1.0]
 material = "straw"
 )");
         REQUIRE(m.fibers.size() == 31);
-        // Above the floor (z >= 3 mm + r) and inside the box.
+        // Above the floor (z >= 1 mm + r; the first fiber, at 2 mm, too) and inside the box.
         for (std::size_t i = 6; i < m.particles.size(); ++i) {
-            CHECK(m.particles.position[i].z() >= 0.003 + 0.5e-3);
+            CHECK(m.particles.position[i].z() >= 0.001 + 0.5e-3);
             CHECK(m.particles.position[i].z() <= 0.01 - 0.5e-3);
             CHECK(m.particles.position[i].head<2>().maxCoeff() <= 0.02 - 0.5e-3);
             CHECK(m.particles.position[i].minCoeff() >= 0.5e-3);

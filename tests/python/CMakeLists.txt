@@ -12,6 +12,7 @@ set(FIBERDEM_PY_TESTS
   fiber_insertion_test
   three_point_bending_test
   threads_test
+  hostile_catalogue_test
 )
 foreach(t ${FIBERDEM_PY_TESTS})
   add_test(NAME python_${t}

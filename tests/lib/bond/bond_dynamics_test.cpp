@@ -280,3 +280,62 @@ TEST_CASE("bond dynamics: an arc with keep_original_shape stays exactly as inser
               << " of the arc length\n";
     CHECK(moved <= 1e-12 * arc_length);
 }
+
+// --- a bond that breaks takes its energy with it ---
+
+namespace {
+
+struct BreakBalance {
+    double released = 0.0;  ///< energy booked as released by the breaks / initial total
+    double worst = 0.0;     ///< max |total - total_0| / total_0 over the run
+    double at_s_max = 0.0;  ///< what the two bonds hold at s = s_max, 1/2 k_n (s_max - s_0)^2 each
+};
+
+/// Three spheres in a row, the outer two thrown outwards at 10 m/s, undamped: both bonds break
+/// (at 10 % strain, holding part of the kinetic energy), at dt = dt_c * fraction.
+BreakBalance break_balance(double fraction) {
+    const FiberMaterial m{1.0e7, 0.3, 0.0, 0.0};
+    const double s_0 = 1.0e-3;
+    Particles p =
+        chain({Vec3::Zero(), Vec3(s_0, 0.0, 0.0), Vec3(2 * s_0, 0.0, 0.0)}, 0.5e-3, 1000.0);
+    Bonds bonds;
+    REQUIRE_FALSE(create_fiber_bonds(p, {m}, {0, 3, false, 1.1 * s_0, true}, bonds));
+    p.velocity[0] = Vec3(-10.0, 0.0, 0.0);
+    p.velocity[2] = Vec3(10.0, 0.0, 0.0);
+    const double dt = fraction * estimated_dt(p, bonds, true);
+    Simulation sim(p, bond_terms(bonds, true, false), dt, 0.0);
+    const double total_0 = sim.energy().total();
+    BreakBalance out;
+    for (int n = 0; n < 100000 && bonds.count_intact() > 0; ++n) {
+        sim.step();
+        out.worst = std::max(out.worst, std::abs(sim.energy().total() - total_0) / total_0);
+    }
+    REQUIRE(bonds.count_intact() == 0);
+    for (int n = 0; n < 10; ++n) sim.step();
+    out.worst = std::max(out.worst, std::abs(sim.energy().total() - total_0) / total_0);
+    CHECK(sim.energy().elastic == 0.0);
+    out.released = sim.energy().broken_bonds / total_0;
+    out.at_s_max = 2.0 * 0.5 * bonds.coeff(0).k_n * sqr(0.1 * s_0) / total_0;
+    return out;
+}
+
+}  // namespace
+
+TEST_CASE("bond dynamics: the total energy is conserved across a break, to second order in dt",
+          "[bond][dynamics][energy][breakage]") {
+    const BreakBalance coarse = break_balance(0.1), fine = break_balance(0.05);
+    std::cout << "[measured] across two breaks: released " << coarse.released
+              << " of the total; |total - total_0| <= " << coarse.worst << " at dt_c / 10, "
+              << fine.worst << " at dt_c / 20\n";
+    // A large share of the energy leaves with the bonds: without the booking the total would
+    // drop by it.
+    CHECK(coarse.at_s_max > 0.2);
+    // What they held when found beyond s_max: their energy at s_max, give or take the strain of
+    // a step (about 5 % of the 10 % at break here).
+    CHECK(coarse.released == Approx(coarse.at_s_max).epsilon(0.1));
+    CHECK(fine.released == Approx(fine.at_s_max).epsilon(0.1));
+    // Conserved as Verlet conserves it: small, and second order (a half step 1/4 the error;
+    // 1/3 leaves room for the break landing at another point of the step).
+    CHECK(coarse.worst < 1e-2);
+    CHECK(fine.worst < coarse.worst / 3.0);
+}

@@ -189,11 +189,13 @@ TEST_CASE("bond term: a bond pulled beyond s_max breaks for good and exerts noth
     CHECK(ft.torque[0] == Vec3::Zero());
     CHECK(ft.torque[1] == Vec3::Zero());
     CHECK(e.potential == 0.0);
+    // The energy it stored where it broke is released: 1/2 k_n (s - s_0)^2 (no shear or bend).
+    CHECK(e.released == Approx(0.5 * bonds.coeff(0).k_n * 0.21e-3 * 0.21e-3).epsilon(1e-10));
 
     // Back inside: a broken bond stays broken.
     p.position[1] = Vec3(1.0e-3, 0.0, 0.0);
     ft.reset(p.size());
-    accumulate_bond_forces<true, true>(p, bonds, ft);
+    CHECK(accumulate_bond_forces<true, true>(p, bonds, ft).released == 0.0);
     CHECK(bonds.intact[0] == 0);
     CHECK(ft.force[1] == Vec3::Zero());
     CHECK(observe_bonds(p, bonds, true).bond.empty());

@@ -164,8 +164,9 @@ TEST_CASE("divergence check: an unstable pair falling fast is caught as early as
           "[bond][divergence]") {
     // Uniform gravity and a common velocity change nothing in the motion relative to the centre
     // of mass, so the check, which watches the internal energy, fires at the same step. The
-    // lab-frame check alone has the fall's kinetic energy in its budget: measured, it never
-    // fired (the bond broke at maxDistanceBond and the pair flew apart).
+    // lab-frame check alone has the fall's kinetic energy in its budget: it fires only once the
+    // bond broke at maxDistanceBond and the energy it took (booked as released) shows the growth,
+    // twice as late (measured: step 57 against 28).
     Random rng(7);
     Pair a = undamped_pair(rng);
     // 1 % above the exact limit: the unstable mode's amplitude grows about 1.3x per step.
@@ -200,5 +201,5 @@ TEST_CASE("divergence check: an unstable pair falling fast is caught as early as
               << " falling at 30 m/s, " << falling_lab << " by the lab-frame check alone\n";
     CHECK(at_rest < 100);
     CHECK(std::abs(falling - at_rest) <= 1);
-    CHECK(falling_lab > 100 * falling);
+    CHECK(falling_lab > 3 * falling / 2);
 }
