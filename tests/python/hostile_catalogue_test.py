@@ -399,6 +399,12 @@ CASES = [
         lambda w: ((w.root / "scene/line.txt").write_text("0 0 0\n1 0 0\n"),
                    scene_text(fiber={"spacing": 1e-9, "radius": 0.5e-9, "fixed_first": 0}))[1],
         "--dry-run"), 2, "available (MemAvailable", seconds=20),
+    Case("gmsh_spacing_1e-9", "spacing = 1e-9 on a 1 m gmsh line (.geo)", with_scene(
+        lambda w: ((w.root / "scene/line.geo").write_text(
+            "Point(1) = {0, 0, 0};\nPoint(2) = {1, 0, 0};\nLine(1) = {1, 2};\n"),
+            scene_text(fiber={"file": "line.geo", "spacing": 1e-9, "radius": 0.5e-9,
+                              "fixed_first": 0}))[1]),
+         2, "spheres and", seconds=20),
     Case("lattice_1000_cubed", "copies lattice 1000^3", with_scene(scene_text(fiber={
         "copies": "{ lattice = [1000, 1000, 1000], step = [0.02, 0.02, 0.02] }"})), 2,
         "1e+09 copies", seconds=20),
