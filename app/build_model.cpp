@@ -8,9 +8,9 @@
 
 #include "app/fiber_source.hpp"
 #include "app/run_limits.hpp"
+#include "geometry/mesh_file.hpp"
 #include "geometry/mesh_query.hpp"
 #include "geometry/overlap.hpp"
-#include "geometry/mesh_file.hpp"
 #include "lib/bond/bond_creation.hpp"
 #include "lib/bond/bond_term.hpp"
 #include "lib/contact/sphere_contact_term.hpp"

@@ -5,8 +5,8 @@
 
 #include "geometry/curve_file.hpp"
 #include "geometry/gmsh_source.hpp"
-#include "geometry/mesh_query.hpp"
 #include "geometry/mesh_file.hpp"
+#include "geometry/mesh_query.hpp"
 
 namespace fiberdem::app {
 
