@@ -16,6 +16,8 @@ struct RunOptions {
     std::optional<int> threads;      ///< threads of the time loop (default: all cores)
     bool overwrite = false;          ///< replace an earlier run in `out` once this one completes
     bool profile = false;            ///< time each part of the step and report the shares
+    bool sync_output = false;        ///< write each output state before the loop goes on
+    bool fixed_threads = false;      ///< keep `threads` all run (else one while that is faster)
 };
 
 /// Exit status of a run.

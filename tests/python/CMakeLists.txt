@@ -3,6 +3,7 @@ set(FIBERDEM_PY_TESTS
   run_outputs_test
   bad_input_test
   breakage_test
+  empty_sets_test
   output_files_test
   examples_run_test
   paraview_render_test
@@ -13,6 +14,7 @@ set(FIBERDEM_PY_TESTS
   three_point_bending_test
   threads_test
   hostile_catalogue_test
+  output_thread_test
   bond_lanes_test
 )
 foreach(t ${FIBERDEM_PY_TESTS})
