@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cerrno>
 #include <cstring>
 #include <stdexcept>
 #include <system_error>
@@ -216,7 +217,10 @@ void VtuStream::flush() {
 }
 
 void VtuStream::check() {
-    if (!out_) throw std::runtime_error(path_.string() + ": cannot write " + tmp_.string());
+    // errno is the failed write's (a full disk: "No space left on device").
+    if (!out_)
+        throw std::runtime_error(path_.string() + ": cannot write " + tmp_.string() + ": " +
+                                 std::generic_category().message(errno));
 }
 
 void VtuStream::begin(const char* section) { put(std::string("      <") + section + ">\n"); }

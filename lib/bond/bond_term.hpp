@@ -19,6 +19,7 @@ struct BondPartials {
     BlockSums<TermEnergy> energy;  ///< total(): the energy, in block order
     std::vector<std::vector<std::uint32_t>> broken;
     std::vector<std::uint64_t> scalar;  ///< per thread: bonds evaluated outside the lanes
+    double dt = 0.0;  ///< the step that led to this state [s], for the energy of a break
 
     /// Before the team: zeroes the sums for `spheres` spheres and a team of `team`.
     void prepare(std::size_t spheres, std::size_t team);
