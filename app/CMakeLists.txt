@@ -16,6 +16,10 @@ add_library(fiberdem_app STATIC
   run_limits.cpp
   output/run_folder.cpp
   cli.cpp
+  checkpoint.cpp
+  resume.cpp
+  resume_command.cpp
+  stop_signal.cpp
   output/vtu_writer.cpp
   output/vtu_stream.cpp
   output/pvd_collection.cpp

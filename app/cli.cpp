@@ -5,6 +5,7 @@
 #include <iostream>
 #include <string>
 
+#include "app/resume_command.hpp"
 #include "app/run.hpp"
 #include "app/verify/verify.hpp"
 #include "lib/parallel.hpp"
@@ -85,6 +86,9 @@ int main_cli(int argc, char** argv) {
                       "time each part of the step (bonds, contacts, walls, neighbour search, "
                       "integration, output) and print the shares");
 
+    ResumeArguments resume;
+    CLI::App* resume_cmd = add_resume_command(cli, resume);
+
     VerifyOptions verify;
     std::string verify_out;
     CLI::App* verify_cmd = cli.add_subcommand(
@@ -126,6 +130,7 @@ int main_cli(int argc, char** argv) {
             return static_cast<int>(RunStatus::failed);
         }
     }
+    if (*resume_cmd) return run_resume(resume);
     if (*verify_cmd) {
         if (!verify_out.empty()) verify.out = verify_out;
         try {

@@ -13,14 +13,17 @@
 #include <sstream>
 
 #include "app/build_model.hpp"
+#include "app/checkpoint.hpp"
 #include "app/output/energy_csv.hpp"
 #include "app/output/output_thread.hpp"
 #include "app/output/run_folder.hpp"
 #include "app/output/series_writer.hpp"
 #include "app/output/state_copy.hpp"
 #include "app/output/wall_mesh.hpp"
+#include "app/resume.hpp"
 #include "app/run_limits.hpp"
 #include "app/run_report.hpp"
+#include "app/stop_signal.hpp"
 #include "lib/bond/bond_term.hpp"
 #include "lib/contact/sphere_contact_term.hpp"
 #include "lib/parallel.hpp"
@@ -83,14 +86,17 @@ WallMesh wall_surfaces(const Scene& scene, const Model& model) {
 
 class Progress {
   public:
-    Progress(bool enabled, long total) : enabled_(enabled && isatty(2)), total_(total) {}
+    /// first: the step the loop starts from (a resume's checkpoint), for the rate.
+    Progress(bool enabled, long total, long first = 0)
+        : enabled_(enabled && isatty(2)), total_(total), first_(first) {}
     void update(long step, double time) {
         if (!enabled_) return;
         const double elapsed = seconds_since(t0_);
         if (elapsed - last_ < 0.5 && step != total_) return;
         last_ = elapsed;
         const double frac = static_cast<double>(step) / static_cast<double>(total_);
-        const double eta = frac > 0 ? elapsed * (1.0 - frac) / frac : 0.0;
+        const double done = static_cast<double>(step - first_);
+        const double eta = done > 0 ? elapsed * static_cast<double>(total_ - step) / done : 0.0;
         std::fprintf(stderr, "\rstep %ld/%ld  t = %.4g s  %5.1f%%  ETA %.0f s   ", step, total_,
                      time, 100.0 * frac, eta);
         if (step == total_) std::fprintf(stderr, "\n");
@@ -99,6 +105,7 @@ class Progress {
   private:
     bool enabled_;
     long total_;
+    long first_;
     Clock::time_point t0_ = Clock::now();
     double last_ = -1.0;
 };
@@ -109,11 +116,16 @@ RunStatus run_planned(const RunOptions& opt, const OutFolder& plan,
     const auto t_setup = Clock::now();
     Scene scene;
     Model model;
+    std::optional<ResumePoint> resume;  // fiberdem resume: the run folder and its checkpoint
     try {
-        scene = load_scene(opt.scene);
+        if (opt.resume) resume = open_run(*opt.resume);
+        scene = load_scene(resume ? resume->scene_file : opt.scene);
         if (opt.duration) scene.simulation.duration = *opt.duration;
         model = build_model(scene);
     } catch (const SceneError& e) {
+        std::cerr << "error: " << e.what() << "\n";
+        return RunStatus::bad_input;
+    } catch (const CheckpointError& e) {
         std::cerr << "error: " << e.what() << "\n";
         return RunStatus::bad_input;
     }
@@ -144,10 +156,26 @@ RunStatus run_planned(const RunOptions& opt, const OutFolder& plan,
         return RunStatus::bad_input;
     }
     // The first whole step at or after the duration, at least one.
-    const long steps =
+    long steps =
         opt.steps
             ? *opt.steps
             : std::max(1L, static_cast<long>(std::ceil(scene.simulation.duration / dt - 1e-9)));
+    // A resume continues from its checkpoint's step: --steps more steps, to --duration, or to
+    // the end the run had planned.
+    const long first_step = resume ? static_cast<long>(resume->checkpoint.header.step) : 0;
+    if (resume) {
+        if (opt.steps)
+            steps = first_step + *opt.steps;
+        else if (!opt.duration)
+            steps = planned_steps(*resume);
+        if (steps <= first_step) {
+            std::cerr << "error: " << resume->dir.string() << ": its checkpoint is at step "
+                      << first_step << " (t = " << fmt(resume->checkpoint.header.time, 6)
+                      << " s), the end asked for is step " << steps
+                      << ": give a later --duration or --steps N\n";
+            return RunStatus::bad_input;
+        }
+    }
 
     if (const auto error =
             check_representable(scene, model.particles, static_cast<double>(steps) * dt)) {
@@ -155,7 +183,30 @@ RunStatus run_planned(const RunOptions& opt, const OutFolder& plan,
         return RunStatus::bad_input;
     }
     set_thread_count(opt.threads.value_or(available_cores()));
+    const CheckpointHeader run_header{FIBERDEM_VERSION,
+                                      scene_hash(scene, model, dt),
+                                      model.particles.size(),
+                                      model.bonds.size(),
+                                      0,
+                                      0.0,
+                                      dt};
+    // The wall surfaces at t = 0 (the spheres' box there frames the planes), before a resume
+    // moves the spheres.
+    const WallMesh walls = wall_surfaces(scene, model);
     Simulation sim(model.particles, std::move(terms), dt, energy_floor(scene, model));
+    if (resume) {
+        try {
+            check_checkpoint_matches(resume->checkpoint_path, resume->checkpoint.header,
+                                     run_header);
+            sim.import_state(resume->checkpoint.state);
+        } catch (const CheckpointError& e) {  // names the file
+            std::cerr << "error: " << e.what() << "\n";
+            return RunStatus::bad_input;
+        } catch (const StateError& e) {
+            std::cerr << "error: " << resume->checkpoint_path.string() << ": " << e.what() << "\n";
+            return RunStatus::bad_input;
+        }
+    }
     if (opt.dry_run) {
         print_pipeline(std::cout, scene, model, sim, limits, dt, steps);
         return RunStatus::completed;
@@ -165,8 +216,19 @@ RunStatus run_planned(const RunOptions& opt, const OutFolder& plan,
     // Output goes to OUT.partial, locked against a second run, and is renamed to OUT when the
     // run ends, so that a directory named OUT is always complete (app/output/run_folder.hpp).
     namespace fs = std::filesystem;
+    // A resume writes into the run's folder, continuing its series (docs/output.md), under
+    // the same lock as a live run's.
+    const fs::path final_dir = resume ? resumed_final_dir(resume->dir) : plan.target;
     try {
-        lock.emplace(open_partial(plan));
+        if (!resume) {
+            lock.emplace(open_partial(plan));
+        } else if (auto held = FolderLock::try_lock(resume->dir)) {
+            lock.emplace(std::move(*held));
+        } else {
+            std::cerr << "error: " << resume->dir.string()
+                      << ": a live run is writing this folder (it holds its lock)\n";
+            return RunStatus::bad_input;
+        }
     } catch (const OutFolderError& e) {
         std::cerr << "error: " << e.what() << "\n";
         return RunStatus::bad_input;
@@ -174,11 +236,10 @@ RunStatus run_planned(const RunOptions& opt, const OutFolder& plan,
         std::cerr << "error: " << e.what() << "\n";
         return RunStatus::failed;
     }
-    const fs::path dir = plan.partial;
+    const fs::path dir = resume ? resume->dir : plan.partial;
     SeriesWriter writer(dir);
-    const WallMesh walls = wall_surfaces(scene, model);
     // Fixed walls: one walls.vtu at t = 0. Moving walls: a walls file at every output step.
-    if (!walls.triangles.empty() && !walls.moving()) writer.write_walls(walls);
+    if (!resume && !walls.triangles.empty() && !walls.moving()) writer.write_walls(walls);
 
     const std::vector<std::string> columns = {"step",
                                               "time",
@@ -203,15 +264,29 @@ RunStatus run_planned(const RunOptions& opt, const OutFolder& plan,
         for (const char* axis : {"x", "y", "z"})
             all_columns.push_back("wall_" + std::to_string(w) + "_force_" + axis);
     const ContactObservers contact_terms(sim);
-    EnergyCsv csv(dir / "energy.csv", all_columns);
+    // A resume's outputs: those up to its checkpoint (a kill after it leaves later ones, dropped
+    // here so that the series has neither duplicates nor holes).
+    const std::size_t outputs_at_start =
+        resume ? resume->checkpoint.state.get_value<std::uint64_t>("run.outputs") : 0;
+    if (resume && writer.continue_series(outputs_at_start) != outputs_at_start) {
+        std::cerr << "error: " << (dir / "particles.pvd").string() << ": lists fewer than the "
+                  << outputs_at_start << " outputs the checkpoint counts\n";
+        return RunStatus::bad_input;
+    }
+    EnergyCsv csv = resume ? EnergyCsv::continued(dir / "energy.csv", all_columns,
+                                                  static_cast<double>(first_step))
+                           : EnergyCsv(dir / "energy.csv", all_columns);
 
     nlohmann::json info;
+    if (resume) info = resume->info;
+    info["scene_file"] = fs::absolute(resume ? resume->scene_file : opt.scene).string();
     info["version"] = FIBERDEM_VERSION;
     info["scene"] = scene_json(scene);
     info["dt_s"] = dt;
     info["dt_auto"] = !scene.simulation.dt.has_value();
     info["time_step_limits"] = limits_json(limits);
     if (gov) info["governing_limit"] = gov->term + " / " + gov->mode;
+    info["pipeline"] = nlohmann::json::array();
     for (const auto& t : sim.terms())
         info["pipeline"].push_back({{"term", t->name()}, {"what", t->describe()}});
     info["spheres"] = model.particles.size();
@@ -223,7 +298,7 @@ RunStatus run_planned(const RunOptions& opt, const OutFolder& plan,
     info["status"] = "running";
     write_json(dir / "run.json", info);
 
-    std::size_t output_index = 0;
+    std::size_t output_index = outputs_at_start;
     double output_seconds = 0.0;
     // The files of a state are written on a thread of their own from a copy, while the loop
     // goes on; an error there comes back here at the next output (or at the end).
@@ -284,10 +359,10 @@ RunStatus run_planned(const RunOptions& opt, const OutFolder& plan,
     };
 
     const double setup_seconds = seconds_since(t_setup);
-    output();
+    if (!resume) output();
     // Outputs every output_every steps: output times are exact multiples of dt.
     const long output_every = app::output_every(scene.simulation.output_interval, dt, steps);
-    Progress progress(opt.progress, steps);
+    Progress progress(opt.progress, steps, first_step);
     if (opt.profile) sim.enable_profile();
     if (!opt.fixed_threads) sim.choose_team_size();
     // Work counters for the performance report: bond and contact evaluations over the run.
@@ -299,12 +374,37 @@ RunStatus run_planned(const RunOptions& opt, const OutFolder& plan,
     const auto t_loop = Clock::now();
     RunStatus status = RunStatus::completed;
     std::string failure;
-    long last_output_step = 0;
-    for (long s = 1; s <= steps; ++s) {
+    long last_output_step =
+        resume ? static_cast<long>(
+                     resume->checkpoint.state.get_value<std::int64_t>("run.last_output_step"))
+               : 0;
+    // Checkpoints every checkpoint_every steps (counted from step 0, so that a resumed run
+    // keeps the schedule), at the end, and on SIGINT/SIGTERM (docs/output.md).
+    const double ck_interval = scene.simulation.checkpoint_interval;
+    const long checkpoint_every = ck_interval > 0 ? std::max(1L, std::lround(ck_interval / dt))
+                                                  : std::numeric_limits<long>::max();
+    const auto checkpoint = [&]() {
+        // The outputs it counts are on disk first (the output thread may still be writing one).
+        output_thread.wait();
+        StateArchive state = sim.export_state();
+        state.put_value<std::uint64_t>("run.outputs", output_index);
+        state.put_value<std::int64_t>("run.last_output_step", last_output_step);
+        CheckpointHeader h = run_header;
+        h.step = sim.steps();
+        h.time = sim.time();
+        write_checkpoint(dir / checkpoint_file_name, h, state);
+    };
+    const StopSignals stop_signals;
+    for (long s = first_step + 1; s <= steps; ++s) {
         bond_updates += static_cast<double>(intact);  // the bonds intact when the step begins
-        // Nothing reads the spheres until the next step unless this step is an output's: the
-        // next step's drift may then run in this one's thread team (Simulation::step).
-        sim.step(s < steps && s % output_every != 0);
+        // A stop asked by a signal: this step completes the state (no fused drift), then the
+        // loop ends with a checkpoint.
+        const bool stop = StopSignals::requested();
+        const bool checkpoint_now = stop || s % checkpoint_every == 0;
+        // Nothing reads the spheres until the next step unless this step is an output's or a
+        // checkpoint's: the next step's drift may then run in this one's thread team
+        // (Simulation::step).
+        sim.step(s < steps && s % output_every != 0 && !checkpoint_now);
         intact = model.bonds.size() - model.bonds.broken;
         if (opt.profile) {
             contact_updates += static_cast<double>(contact_terms.sphere_contacts());
@@ -328,35 +428,85 @@ RunStatus run_planned(const RunOptions& opt, const OutFolder& plan,
             output();
             last_output_step = s;
         }
+        if (stop && s < steps) {
+            status = RunStatus::interrupted;
+            break;
+        }
+        if (checkpoint_now && s < steps) checkpoint();
         progress.update(s, sim.time());
     }
-    if (status == RunStatus::completed && last_output_step != steps && steps > 0) output();
+    // The last state is an output and a checkpoint (a stopped run's too); a diverged run keeps
+    // its last good checkpoint.
+    const long last_step = static_cast<long>(sim.steps());
+    if (status != RunStatus::diverged && last_output_step != last_step && last_step > 0) {
+        output();
+        last_output_step = last_step;
+    }
     {
         const auto t0 = Clock::now();
         output_thread.wait();
         output_seconds += seconds_since(t0);
     }
+    if (status != RunStatus::diverged) checkpoint();
     const double loop_seconds = seconds_since(t_loop);
 
-    info["status"] = status == RunStatus::completed ? "completed" : "diverged";
-    if (!failure.empty()) info["error"] = failure;
+    const char* status_name = status == RunStatus::completed     ? "completed"
+                              : status == RunStatus::interrupted ? "interrupted"
+                                                                 : "diverged";
+    info["status"] = status_name;
+    if (!failure.empty())
+        info["error"] = failure;
+    else
+        info.erase("error");
     info["steps"] = sim.steps();
     info["time_s"] = sim.time();
     info["outputs"] = output_index;
     info["intact_bonds"] = model.bonds.count_intact();
-    info["timings_s"] = {{"setup", setup_seconds},
-                         {"loop", loop_seconds},
-                         {"output", output_seconds},
-                         {"sphere_steps_per_s",
-                          loop_seconds > 0 ? static_cast<double>(model.particles.size()) *
-                                                 static_cast<double>(sim.steps()) / loop_seconds
-                                           : 0.0}};
+    info["timings_s"] = {
+        {"setup", setup_seconds},
+        {"loop", loop_seconds},
+        {"output", output_seconds},
+        {"sphere_steps_per_s",
+         loop_seconds > 0 ? static_cast<double>(model.particles.size()) *
+                                static_cast<double>(sim.steps() - first_step) / loop_seconds
+                          : 0.0}};
+    // Each run and resume of the folder is a segment of its series.
+    info["segments"].push_back({{"start_step", first_step},
+                                {"end_step", sim.steps()},
+                                {"start_time_s", static_cast<double>(first_step) * dt},
+                                {"end_time_s", sim.time()},
+                                {"threads", opt.threads.value_or(available_cores())},
+                                {"status", status_name},
+                                {"timings_s", info["timings_s"]}});
     info["performance"] = performance_json(
         sim, model, opt, loop_seconds, output_seconds - output_seconds_before_loop, bond_updates,
         contact_updates, wall_contact_updates, contact_terms, rebuild_before_loop);
     write_json(dir / "run.json", info);
     if (opt.profile) print_profile(std::cerr, info["performance"]);
 
+    if (status == RunStatus::interrupted) {
+        // Not complete: the folder keeps its .partial name (a resume finishes it).
+        std::cerr << "stopped   by signal " << StopSignals::signal() << " after step "
+                  << sim.steps() << " (t = " << fmt(sim.time(), 6)
+                  << " s); checkpoint written. Continue with: fiberdem resume " << dir.string()
+                  << "\n";
+        return status;
+    }
+    if (resume) {
+        // A resumed .partial folder that is now complete takes its final name, unless a folder
+        // of that name exists (which stays untouched).
+        std::error_code ec;
+        if (status == RunStatus::completed && dir != final_dir && !fs::exists(final_dir))
+            fs::rename(dir, final_dir, ec);
+        const fs::path result_dir = fs::exists(dir) ? dir : final_dir;
+        if (status == RunStatus::diverged) {
+            std::cerr << "error: " << failure << "\n";
+            return status;
+        }
+        std::cerr << "done      " << sim.steps() << " steps in " << fmt(loop_seconds) << " s, "
+                  << output_index << " outputs in " << result_dir.string() << "\n";
+        return status;
+    }
     if (status == RunStatus::diverged) {
         const RunPlacement placed = place_diverged(plan);
         std::cerr << "error: " << failure << "\n";
@@ -373,6 +523,12 @@ RunStatus run_planned(const RunOptions& opt, const OutFolder& plan,
 }  // namespace
 
 RunStatus run_scene(const RunOptions& opt) {
+    // A resume writes into its run's folder (run_planned locks it); an error while writing
+    // ends it with the message, the checkpoint it started from intact.
+    if (opt.resume) {
+        std::optional<FolderLock> lock;
+        return run_planned(opt, OutFolder{}, lock);
+    }
     // The output folder is checked before anything is read or written.
     OutFolder plan;
     if (!opt.dry_run) {

@@ -18,10 +18,20 @@ struct RunOptions {
     bool profile = false;            ///< time each part of the step and report the shares
     bool sync_output = false;        ///< write each output state before the loop goes on
     bool fixed_threads = false;      ///< keep `threads` all run (else one while that is faster)
+    /// fiberdem resume: continue this run folder from its checkpoint (the scene is the one it
+    /// recorded; steps counts steps beyond the checkpoint, duration is the total time).
+    std::optional<std::filesystem::path> resume;
 };
 
 /// Exit status of a run.
-enum class RunStatus : int { completed = 0, bad_input = 2, diverged = 3, failed = 4 };
+/// interrupted: stopped by SIGINT or SIGTERM after a complete step and a checkpoint.
+enum class RunStatus : int {
+    completed = 0,
+    bad_input = 2,
+    diverged = 3,
+    failed = 4,
+    interrupted = 5
+};
 
 /// Runs a scene. Messages go to stderr; the output directory is complete or absent.
 RunStatus run_scene(const RunOptions& options);

@@ -37,6 +37,7 @@ nlohmann::json scene_json(const Scene& s) {
         {"dt", s.simulation.dt ? nlohmann::json(*s.simulation.dt) : "auto"},
         {"dt_safety", s.simulation.dt_safety},
         {"output_interval_s", s.simulation.output_interval},
+        {"checkpoint_interval_s", s.simulation.checkpoint_interval},
         {"gravity_m_per_s2",
          {s.simulation.gravity.x(), s.simulation.gravity.y(), s.simulation.gravity.z()}},
         {"bending", s.simulation.bending}};

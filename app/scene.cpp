@@ -35,8 +35,9 @@ using KeyList = std::span<const std::string_view>;
 constexpr auto root_tables =
     std::to_array<std::string_view>({"simulation", "materials", "fibers", "walls", "contacts"});
 constexpr auto contacts_keys = std::to_array<std::string_view>({"sphere_sphere", "skin"});
-constexpr auto simulation_keys = std::to_array<std::string_view>(
-    {"duration", "dt", "dt_safety", "output_interval", "gravity", "bending", "viscous_damping"});
+constexpr auto simulation_keys =
+    std::to_array<std::string_view>({"duration", "dt", "dt_safety", "output_interval", "gravity",
+                                     "bending", "viscous_damping", "checkpoint_interval"});
 constexpr auto material_keys = std::to_array<std::string_view>(
     {"density", "fiberStiffnessYM", "fiberPoissonsRatio", "fiberNormalDampingRatio",
      "fiberTangentialDampingRatio", "youngsModulus", "poissonsRatio", "coefficientRestitution",
@@ -564,6 +565,8 @@ class SceneParser {
         s.dt_safety = number(t, path, "dt_safety", fraction_range, "").value_or(s.dt_safety);
         s.output_interval =
             number(t, path, "output_interval", non_negative, "s").value_or(s.output_interval);
+        s.checkpoint_interval = number(t, path, "checkpoint_interval", non_negative, "s")
+                                    .value_or(s.checkpoint_interval);
         s.gravity = vec3(t, path, "gravity", "m/s^2").value_or(s.gravity);
         s.bending = on_off(t, path, "bending").value_or(s.bending);
         s.viscous_damping =

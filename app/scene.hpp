@@ -39,6 +39,8 @@ struct SimulationSpec {
     Vec3 gravity{0.0, 0.0, -9.81};  ///< [m/s^2]
     bool bending = true;            ///< bond bending/twisting resistance (off = seed model)
     double viscous_damping = 0.0;   ///< background drag c [1/s]: F = -c m v, T = -c I omega
+    /// [s] between checkpoints; 0 = one only at the end and when a signal stops the run
+    double checkpoint_interval = 0.0;
 };
 
 /// Fiber properties of one 1D physical group of a gmsh source; the source's values unless the

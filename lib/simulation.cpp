@@ -5,6 +5,7 @@
 #include <cmath>
 #include <functional>
 #include <sstream>
+#include <stdexcept>
 
 #include "lib/parallel.hpp"
 
@@ -307,6 +308,86 @@ void Simulation::check() {
             divergence_ = m.str();
         }
     }
+}
+
+namespace {
+
+std::string term_prefix(std::size_t k) { return "term." + std::to_string(k) + "."; }
+
+/// The terms' names, one per line: an archive of another pipeline is refused by it.
+std::vector<char> term_names(const std::vector<std::unique_ptr<ForceTerm>>& terms) {
+    std::string names;
+    for (const auto& t : terms) names += t->name() + "\n";
+    return std::vector<char>(names.begin(), names.end());
+}
+
+}  // namespace
+
+StateArchive Simulation::export_state() const {
+    if (!state_complete())
+        throw std::logic_error(
+            "Simulation::export_state: the state is not complete (the next step's drift has run, "
+            "or the run diverged)");
+    StateArchive a;
+    a.put("simulation.terms", term_names(terms_));
+    a.put_value<std::uint64_t>("simulation.steps", steps_);
+    a.put_value("simulation.time", time_);
+    a.put_value("simulation.dt", dt_);
+    a.put("particles.position", p_.position);
+    a.put("particles.velocity", p_.velocity);
+    a.put("particles.angular_velocity", p_.angular_velocity);
+    a.put("particles.orientation", p_.orientation);
+    a.put("forces.force", ft_.force);
+    a.put("forces.torque", ft_.torque);
+    // The energy balance and the divergence check's references, in one array. A new field of
+    // EnergyBalance must join it (and import_state), or a resumed run would lose it.
+    static_assert(sizeof(EnergyBalance) == 6 * sizeof(double));
+    a.put("simulation.energy",
+          std::vector<double>{
+              energy_.kinetic, energy_.elastic, energy_.external, energy_.dissipated, energy_.work,
+              energy_.broken_bonds, dissipation_power_, work_power_, max_wall_work_, initial_total_,
+              initial_internal_, max_external_work_, initial_external_, initial_internal_cm_});
+    a.put_value("simulation.momentum", momentum_);
+    for (std::size_t k = 0; k < terms_.size(); ++k) terms_[k]->export_state(a, term_prefix(k));
+    return a;
+}
+
+void Simulation::import_state(const StateArchive& in) {
+    if (in.get<char>("simulation.terms") != term_names(terms_))
+        throw StateError(
+            "state array \"simulation.terms\" lists other force terms than this run's");
+    if (in.get_value<double>("simulation.dt") != dt_)
+        throw StateError("state array \"simulation.dt\" differs from this run's dt");
+    const std::size_t n = p_.size();
+    steps_ = in.get_value<std::uint64_t>("simulation.steps");
+    time_ = static_cast<double>(steps_) * dt_;
+    if (in.get_value<double>("simulation.time") != time_)
+        throw StateError("state array \"simulation.time\" is not steps x dt");
+    p_.position = in.get<Vec3>("particles.position", n);
+    p_.velocity = in.get<Vec3>("particles.velocity", n);
+    p_.angular_velocity = in.get<Vec3>("particles.angular_velocity", n);
+    p_.orientation = in.get<Quat>("particles.orientation", n);
+    ft_.force = in.get<Vec3>("forces.force", n);
+    ft_.torque = in.get<Vec3>("forces.torque", n);
+    const std::vector<double> e = in.get<double>("simulation.energy", 14);
+    energy_.kinetic = e[0];
+    energy_.elastic = e[1];
+    energy_.external = e[2];
+    energy_.dissipated = e[3];
+    energy_.work = e[4];
+    energy_.broken_bonds = e[5];
+    dissipation_power_ = e[6];
+    work_power_ = e[7];
+    max_wall_work_ = e[8];
+    initial_total_ = e[9];
+    initial_internal_ = e[10];
+    max_external_work_ = e[11];
+    initial_external_ = e[12];
+    initial_internal_cm_ = e[13];
+    momentum_ = in.get_value<Vec3>("simulation.momentum");
+    for (std::size_t k = 0; k < terms_.size(); ++k) terms_[k]->import_state(in, term_prefix(k));
+    drifted_ = false;
+    divergence_.reset();
 }
 
 std::vector<TimeStepLimit> Simulation::time_step_limits() const {

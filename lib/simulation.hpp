@@ -11,6 +11,7 @@
 #include "lib/force/force_term.hpp"
 #include "lib/integrate/velocity_verlet.hpp"
 #include "lib/team_size.hpp"
+#include "lib/state/state_archive.hpp"
 
 namespace fiberdem {
 
@@ -60,6 +61,19 @@ class Simulation {
 
     /// Set when the last step produced a non-finite state or created energy: what happened.
     const std::optional<std::string>& divergence() const { return divergence_; }
+
+    /// The run's state as named arrays (DESIGN.md §9): everything the next step reads — the
+    /// spheres' motion, the last forces (the next drift's half kick uses them), each term's
+    /// histories, list and bond flags, the step count, the energy balance's accumulators and
+    /// the divergence check's references. Only where the state is complete: after a step called
+    /// without then_step (or before the first). Throws std::logic_error otherwise.
+    StateArchive export_state() const;
+    /// Replaces the state with one exported by a Simulation built from the same scene, with the
+    /// same dt and terms; the next step() then gives the bits it would have given there. Throws
+    /// StateError naming the array that is missing or does not fit.
+    void import_state(const StateArchive& in);
+    /// Whether export_state may be called now.
+    bool state_complete() const { return !drifted_ && !divergence_; }
 
     /// Every active term's stability limits for the current state.
     std::vector<TimeStepLimit> time_step_limits() const;

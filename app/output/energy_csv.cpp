@@ -3,8 +3,11 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <cstdlib>
 #include <stdexcept>
 #include <utility>
+
+#include "app/output/atomic_file.hpp"
 
 namespace fiberdem::app {
 
@@ -31,6 +34,34 @@ EnergyCsv::EnergyCsv(std::filesystem::path path, std::vector<std::string> column
     if (!out_)
         throw std::runtime_error(path_.string() +
                                  ": cannot write the header: " + std::strerror(errno));
+}
+
+EnergyCsv EnergyCsv::continued(std::filesystem::path path, std::vector<std::string> columns,
+                               double last_step) {
+    EnergyCsv csv;
+    csv.path_ = std::move(path);
+    csv.columns_ = std::move(columns);
+    std::ifstream in(csv.path_);
+    if (!in) throw std::runtime_error(csv.path_.string() + ": cannot open the run's energy.csv");
+    std::string header;
+    for (std::size_t c = 0; c < csv.columns_.size(); ++c)
+        header += (c > 0 ? "," : "") + csv.columns_[c];
+    std::string line, kept;
+    if (!std::getline(in, line) || line != header)
+        throw std::runtime_error(csv.path_.string() + ": its header is not this run's columns");
+    kept = line + "\n";
+    // Whole rows only (a row ends in a newline: row() writes each at once).
+    while (std::getline(in, line) && !in.eof()) {
+        char* end = nullptr;
+        const double step = std::strtod(line.c_str(), &end);
+        if (end == line.c_str() || step > last_step) break;
+        kept += line + "\n";
+    }
+    in.close();
+    write_text_file_atomically(csv.path_, kept);
+    csv.out_.open(csv.path_, std::ios::out | std::ios::app);
+    if (!csv.out_) throw std::runtime_error(csv.path_.string() + ": cannot open for writing");
+    return csv;
 }
 
 void EnergyCsv::row(const std::vector<double>& values) {

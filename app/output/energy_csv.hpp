@@ -17,6 +17,13 @@ class EnergyCsv {
     /// quote or line break; std::runtime_error naming the path if the file cannot be written.
     EnergyCsv(std::filesystem::path path, std::vector<std::string> columns);
 
+    /// A resumed run: continues the file at `path`, whose header must name `columns`, with
+    /// its rows up to step `last_step` (the first column); later rows, which a run killed after
+    /// its last checkpoint wrote, are dropped (the file is rewritten atomically). Throws
+    /// std::runtime_error naming the path when it is missing or its header differs.
+    static EnergyCsv continued(std::filesystem::path path, std::vector<std::string> columns,
+                               double last_step);
+
     /// Appends one line with `values`, one per column, and flushes it. Throws
     /// std::invalid_argument if the count differs from the columns', std::runtime_error naming
     /// the path if the write fails.
@@ -26,6 +33,7 @@ class EnergyCsv {
     const std::vector<std::string>& columns() const { return columns_; }
 
   private:
+    EnergyCsv() = default;
     std::filesystem::path path_;
     std::vector<std::string> columns_;
     std::ofstream out_;

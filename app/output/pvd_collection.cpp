@@ -2,6 +2,9 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
 #include <stdexcept>
 #include <utility>
 
@@ -75,6 +78,33 @@ void PvdCollection::write() const {
         "  </Collection>\n"
         "</VTKFile>\n";
     write_text_file_atomically(path_, xml);
+}
+
+std::vector<PvdCollection::Entry> PvdCollection::read(const std::filesystem::path& path) {
+    std::vector<Entry> entries;
+    std::ifstream in(path);
+    if (!in) return entries;
+    std::string line;
+    // write() puts one DataSet per line, with attribute values that need no unescaping for the
+    // files fiberdem names.
+    const auto attribute = [&](const std::string& name) -> std::string {
+        const std::string key = " " + name + "=\"";
+        const std::size_t at = line.find(key);
+        const std::size_t end = at == std::string::npos ? at : line.find('"', at + key.size());
+        if (end == std::string::npos)
+            throw std::runtime_error(path.string() + ": a DataSet without " + name + ": " + line);
+        return line.substr(at + key.size(), end - at - key.size());
+    };
+    while (std::getline(in, line)) {
+        if (line.find("<DataSet") == std::string::npos) continue;
+        const std::string time = attribute("timestep");
+        char* end = nullptr;
+        const double t = std::strtod(time.c_str(), &end);
+        if (end == time.c_str() || *end != '\0')
+            throw std::runtime_error(path.string() + ": timestep \"" + time + "\" is no number");
+        entries.push_back({t, attribute("file")});
+    }
+    return entries;
 }
 
 }  // namespace fiberdem::app

@@ -28,6 +28,12 @@ class PvdCollection {
     /// entry) through "<path>.tmp" and a rename. Throws std::runtime_error naming the path.
     void write() const;
 
+    /// The entries of a .pvd that write() wrote (none when the file does not exist), for a
+    /// resumed run. Throws std::runtime_error naming the path when a DataSet does not parse.
+    static std::vector<Entry> read(const std::filesystem::path& path);
+    /// Replaces the entries (a resumed run continues the collection it finds).
+    void assign(std::vector<Entry> entries) { entries_ = std::move(entries); }
+
     const std::filesystem::path& path() const { return path_; }
     const std::vector<Entry>& entries() const { return entries_; }
 

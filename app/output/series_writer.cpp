@@ -3,8 +3,10 @@
 #include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <stdexcept>
 #include <utility>
+#include <vector>
 
 #include "app/output/atomic_file.hpp"
 #include "app/output/vtu_writer.hpp"
@@ -111,6 +113,48 @@ void SeriesWriter::write_step_files(
     bonds_.add(time, bonds_file);
     particles_.write();
     bonds_.write();
+}
+
+namespace {
+
+/// The step index of "<stem>_NNNNNN.vtu", or nothing for another name.
+std::optional<std::size_t> numbered_index(const std::string& name) {
+    const std::size_t us = name.rfind('_');
+    if (us == std::string::npos || name.size() < us + 6 ||
+        name.compare(name.size() - 4, 4, ".vtu") != 0)
+        return std::nullopt;
+    const std::string stem = name.substr(0, us), digits = name.substr(us + 1, name.size() - us - 5);
+    if ((stem != "particles" && stem != "bonds" && stem != "walls") || digits.empty() ||
+        digits.find_first_not_of("0123456789") != std::string::npos)
+        return std::nullopt;
+    return static_cast<std::size_t>(std::stoull(digits));
+}
+
+}  // namespace
+
+std::size_t SeriesWriter::continue_series(std::size_t outputs) {
+    const auto keep = [&](PvdCollection& c) {
+        std::vector<PvdCollection::Entry> kept;
+        for (PvdCollection::Entry& e : PvdCollection::read(c.path())) {
+            const auto index = numbered_index(e.file);
+            if (e.file == "walls.vtu" || (index && *index < outputs)) kept.push_back(e);
+        }
+        const std::size_t n = kept.size();
+        c.assign(std::move(kept));
+        if (n > 0) c.write();
+        return n;
+    };
+    const std::size_t particle_steps = keep(particles_);
+    keep(bonds_);
+    keep(walls_);
+    walls_written_ = !walls_.entries().empty() && walls_.entries().front().file == "walls.vtu";
+    std::vector<std::filesystem::path> later;  // removed after the scan, not during it
+    for (const auto& f : std::filesystem::directory_iterator(directory_)) {
+        const auto index = numbered_index(f.path().filename().string());
+        if (index && *index >= outputs) later.push_back(f.path());
+    }
+    for (const auto& f : later) std::filesystem::remove(f);
+    return particle_steps;
 }
 
 }  // namespace fiberdem::app

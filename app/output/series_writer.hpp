@@ -58,6 +58,12 @@ class SeriesWriter {
     void write_step(std::size_t index, double time, const SphereArrays& spheres, const Bonds& bonds,
                     const std::function<BondObservables()>& observe);
 
+    /// A resumed run: continues the collections found in the directory with their first
+    /// `outputs` steps (and walls.vtu), and removes the numbered files of later steps, which a
+    /// run killed after its last checkpoint left. Returns how many particle steps the
+    /// collection held of those (a complete run folder: `outputs`).
+    std::size_t continue_series(std::size_t outputs);
+
     const std::filesystem::path& directory() const { return directory_; }
 
   private:

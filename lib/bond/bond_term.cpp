@@ -217,6 +217,19 @@ class CohesionFiberBondTerm final : public TeamForceTerm {
         return bond_time_step_limits(p, bonds_, Bending);
     }
 
+    // The intact flags and the count of breaks; the rest states never change in a run.
+    void export_state(StateArchive& out, const std::string& prefix) const override {
+        out.put(prefix + "intact", bonds_.intact);
+        out.put_value<std::uint64_t>(prefix + "broken", bonds_.broken);
+    }
+    void import_state(const StateArchive& in, const std::string& prefix) override {
+        bonds_.intact = in.get<std::uint8_t>(prefix + "intact", bonds_.size());
+        bonds_.broken = in.get_value<std::uint64_t>(prefix + "broken");
+        if (bonds_.broken != bonds_.size() - bonds_.count_intact())
+            throw StateError("state array \"" + prefix + "broken\" does not count the bonds " +
+                             "that \"" + prefix + "intact\" marks broken");
+    }
+
   private:
     Bonds& bonds_;
     BondSchedule schedule_;

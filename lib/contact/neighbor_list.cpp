@@ -143,4 +143,44 @@ void NeighborList::build(const Particles& p, const PairExclusions& exclusions) {
     }
 }
 
+void NeighborList::export_state(StateArchive& out, const std::string& prefix) const {
+    out.put_value<std::uint64_t>(prefix + "builds", builds_);
+    out.put_value(prefix + "skin", skin_);
+    out.put_value(prefix + "cell_size", cell_size_);
+    out.put(prefix + "x_at_build", x_at_build_);
+    out.put_value(prefix + "origin", origin_);
+    out.put_value(prefix + "allowed2", allowed2_);
+    out.put_value(prefix + "position_rounding", position_rounding_);
+    out.put(prefix + "row_start", row_start_);
+    out.put(prefix + "partner", partner_);
+}
+
+void NeighborList::import_state(const StateArchive& in, const std::string& prefix) {
+    if (in.get_value<double>(prefix + "skin") != skin_)
+        throw StateError("state array \"" + prefix + "skin\" differs from the scene's skin");
+    builds_ = in.get_value<std::uint64_t>(prefix + "builds");
+    cell_size_ = in.get_value<double>(prefix + "cell_size");
+    x_at_build_ = in.get<Eigen::Vector3f>(prefix + "x_at_build");
+    origin_ = in.get_value<Vec3>(prefix + "origin");
+    allowed2_ = in.get_value<double>(prefix + "allowed2");
+    position_rounding_ = in.get_value<double>(prefix + "position_rounding");
+    row_start_ = in.get<std::int32_t>(prefix + "row_start");
+    partner_ = in.get<std::int32_t>(prefix + "partner");
+    // The CSR form must hold together: the contact loop trusts it.
+    const std::size_t n = x_at_build_.size();
+    bool ok = row_start_.size() == n + 1 && row_start_.front() == 0 &&
+              static_cast<std::size_t>(row_start_.back()) == partner_.size();
+    for (std::size_t i = 0; ok && i < n; ++i) {
+        ok = row_start_[i] <= row_start_[i + 1];
+        for (std::int32_t k = row_start_[i]; ok && k < row_start_[i + 1]; ++k)
+            ok = partner_[k] > static_cast<std::int32_t>(i) &&
+                 static_cast<std::size_t>(partner_[k]) < n;
+    }
+    if (!ok || builds_ == 0)
+        throw StateError("state arrays \"" + prefix + "row_start\", \"" + prefix +
+                         "partner\" are not a neighbour list of " + std::to_string(n) + " spheres");
+    old_row_start_ = std::vector<std::int32_t>();
+    old_partner_ = std::vector<std::int32_t>();
+}
+
 }  // namespace fiberdem

@@ -4,10 +4,12 @@
 // than half the skin, so that no contact can be missed in between.
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "lib/contact/pair_exclusions.hpp"
 #include "lib/state/particles.hpp"
+#include "lib/state/state_archive.hpp"
 
 namespace fiberdem {
 
@@ -73,6 +75,13 @@ class NeighborList {
                                        old_row_start_.capacity() + old_partner_.capacity()) +
                sizeof(Eigen::Vector3f) * x_at_build_.capacity();
     }
+
+    /// The list as it stands (its pairs, the positions at its build and what the stale check
+    /// derives from them), as named arrays under `prefix`; import_state restores it exactly, so
+    /// that the rebuilds come at the same steps with the same pairs. The previous list must be
+    /// released. Throws StateError on a mismatched archive.
+    void export_state(StateArchive& out, const std::string& prefix) const;
+    void import_state(const StateArchive& in, const std::string& prefix);
 
     double skin() const { return skin_; }
     std::size_t pair_count() const { return partner_.size(); }

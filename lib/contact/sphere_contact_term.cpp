@@ -362,6 +362,31 @@ TermEnergy SphereContactTerm::finish() {
     return sum.energy;
 }
 
+void SphereContactTerm::export_state(StateArchive& out, const std::string& prefix) const {
+    list_.export_state(out, prefix + "list.");
+    out.put(prefix + "history", history_);
+    out.put_value<std::uint64_t>(prefix + "broken_at_build", broken_at_build_);
+}
+
+void SphereContactTerm::import_state(const StateArchive& in, const std::string& prefix) {
+    list_.import_state(in, prefix + "list.");
+    history_ = in.get<Vec3>(prefix + "history", list_.pair_count());
+    old_history_ = std::vector<Vec3>();
+    broken_at_build_ = in.get_value<std::uint64_t>(prefix + "broken_at_build");
+    // What rebuild() derives from the list; the bounds and held blocks are measured anew.
+    const std::vector<std::int32_t>& row_start = list_.row_start();
+    row_of_.assign(list_.pair_count(), 0);
+    for (std::size_t i = 0; i + 1 < row_start.size(); ++i)
+        std::fill(row_of_.begin() + row_start[i], row_of_.begin() + row_start[i + 1],
+                  static_cast<std::int32_t>(i));
+    reach_.assign(block_count(row_start.size() - 1), std::numeric_limits<double>::infinity());
+    allowed_ = std::sqrt(list_.allowed2());
+    drift_watched_ = false;
+    moved_far_.clear();
+    held_ = HeldBlocks{};
+    held_build_ = 0;
+}
+
 std::vector<TimeStepLimit> SphereContactTerm::time_step_limits(const Particles& p) const {
     // Every pair of distinct sphere kinds (material, radius, mass) that can meet.
     std::vector<std::tuple<std::int32_t, double, double>> kinds;

@@ -53,6 +53,9 @@ class SphereContactTerm final : public TeamForceTerm {
     void after_drift(const Particles& p, std::size_t begin, std::size_t end, double moved) override;
     std::vector<TimeStepLimit> time_step_limits(const Particles& p) const override;
     bool centre_of_mass_neutral() const override { return true; }
+    /// The list, the tangential history of every listed pair and the breaks the list has seen.
+    void export_state(StateArchive& out, const std::string& prefix) const override;
+    void import_state(const StateArchive& in, const std::string& prefix) override;
 
     /// Pairs in contact (overlap > 0) at the last evaluation.
     std::size_t contact_count() const { return contacts_; }

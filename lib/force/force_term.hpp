@@ -11,6 +11,7 @@
 
 #include "lib/parallel.hpp"
 #include "lib/state/particles.hpp"
+#include "lib/state/state_archive.hpp"
 
 namespace fiberdem {
 
@@ -84,6 +85,13 @@ class ForceTerm {
     /// thread), where no sphere of the block moved farther than `moved` [m] in that drift. The
     /// spheres move only by the drift: nothing moves them between two steps.
     virtual bool watches_drift() const { return false; }
+
+    /// The term's own state that later steps read (contact histories, the neighbour list, bond
+    /// flags) as named arrays under `prefix` (DESIGN.md §9, a checkpoint); none by default.
+    virtual void export_state(StateArchive& /*out*/, const std::string& /*prefix*/) const {}
+    /// Replaces that state with an exported one, from a term built from the same scene; the
+    /// spheres are already imported. Throws StateError when an array is missing or mismatched.
+    virtual void import_state(const StateArchive& /*in*/, const std::string& /*prefix*/) {}
     virtual void before_drift(const Particles&) {}
     virtual void after_drift(const Particles&, std::size_t /*begin*/, std::size_t /*end*/,
                              double /*moved*/) {}

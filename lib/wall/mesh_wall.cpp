@@ -249,4 +249,43 @@ std::vector<TimeStepLimit> MeshWallTerm::time_step_limits(const Particles& p) co
     return best;
 }
 
+void MeshWallTerm::export_state(StateArchive& out, const std::string& prefix) const {
+    for (std::size_t w = 0; w < walls_.size(); ++w) {
+        const std::string at = prefix + std::to_string(w) + ".";
+        const std::vector<MeshContact>& c = walls_[w].contacts;
+        std::vector<std::int32_t> sphere(c.size()), feature(c.size());
+        std::vector<Vec3> xi(c.size()), n(c.size());
+        for (std::size_t k = 0; k < c.size(); ++k) {
+            sphere[k] = c[k].sphere;
+            feature[k] = c[k].feature;
+            xi[k] = c[k].xi;
+            n[k] = c[k].n;
+        }
+        out.put(at + "sphere", sphere);
+        out.put(at + "feature", feature);
+        out.put(at + "history", xi);
+        out.put(at + "normal", n);
+    }
+}
+
+void MeshWallTerm::import_state(const StateArchive& in, const std::string& prefix) {
+    for (std::size_t w = 0; w < walls_.size(); ++w) {
+        const std::string at = prefix + std::to_string(w) + ".";
+        const std::vector<std::int32_t> sphere = in.get<std::int32_t>(at + "sphere");
+        const std::size_t count = sphere.size();
+        const std::vector<std::int32_t> feature = in.get<std::int32_t>(at + "feature", count);
+        const std::vector<Vec3> xi = in.get<Vec3>(at + "history", count);
+        const std::vector<Vec3> n = in.get<Vec3>(at + "normal", count);
+        std::vector<MeshContact>& c = walls_[w].contacts;
+        c.resize(count);
+        for (std::size_t k = 0; k < count; ++k) {
+            // compute_wall matches the old contacts sphere by sphere, in ascending order.
+            if (sphere[k] < 0 || (k > 0 && sphere[k] < sphere[k - 1]))
+                throw StateError("state array \"" + at + "sphere\" is not ascending");
+            c[k] = MeshContact{sphere[k], feature[k], xi[k], n[k]};
+        }
+        walls_[w].previous.clear();
+    }
+}
+
 }  // namespace fiberdem

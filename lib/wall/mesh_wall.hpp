@@ -50,6 +50,9 @@ class MeshWallTerm final : public ForceTerm {
     std::string describe() const override;
     TermEnergy compute(const Particles& p, ForceTorque& ft, const StepContext& ctx) override;
     std::vector<TimeStepLimit> time_step_limits(const Particles& p) const override;
+    /// The contacts of each wall (sphere, feature, tangential history, normal).
+    void export_state(StateArchive& out, const std::string& prefix) const override;
+    void import_state(const StateArchive& in, const std::string& prefix) override;
 
     /// Total force of the spheres on wall w at the last evaluation [N].
     const std::vector<Vec3>& wall_forces() const { return wall_force_; }

@@ -282,4 +282,25 @@ std::vector<TimeStepLimit> PlaneWallTerm::time_step_limits(const Particles& p) c
     return best;
 }
 
+void PlaneWallTerm::export_state(StateArchive& out, const std::string& prefix) const {
+    for (std::size_t w = 0; w < walls_.size(); ++w) {
+        const std::string at = prefix + std::to_string(w) + ".";
+        out.put(at + "sphere", touching_[w].sphere);
+        out.put(at + "history", touching_[w].history);
+    }
+}
+
+void PlaneWallTerm::import_state(const StateArchive& in, const std::string& prefix) {
+    for (std::size_t w = 0; w < walls_.size(); ++w) {
+        const std::string at = prefix + std::to_string(w) + ".";
+        Touching& t = touching_[w];
+        t.sphere = in.get<std::int32_t>(at + "sphere");
+        t.history = in.get<Vec3>(at + "history", t.sphere.size());
+        // plane_block walks this list alongside the spheres: it must ascend.
+        for (std::size_t k = 0; k < t.sphere.size(); ++k)
+            if (t.sphere[k] < 0 || (k > 0 && t.sphere[k] <= t.sphere[k - 1]))
+                throw StateError("state array \"" + at + "sphere\" is not ascending");
+    }
+}
+
 }  // namespace fiberdem

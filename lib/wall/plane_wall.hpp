@@ -52,6 +52,9 @@ class PlaneWallTerm final : public TeamForceTerm {
     Reads reads() const override { return Reads::own_spheres; }
     TermEnergy finish() override;
     std::vector<TimeStepLimit> time_step_limits(const Particles& p) const override;
+    /// The tangential histories of the spheres touching each wall.
+    void export_state(StateArchive& out, const std::string& prefix) const override;
+    void import_state(const StateArchive& in, const std::string& prefix) override;
 
     /// Total force of the spheres on wall w at the last evaluation [N].
     const std::vector<Vec3>& wall_forces() const { return wall_force_; }

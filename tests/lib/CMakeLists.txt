@@ -25,6 +25,7 @@ add_executable(lib_tests
   parallel_test.cpp
   team_size_test.cpp
   simulation_team_test.cpp
+  simulation_state_test.cpp
 )
 target_link_libraries(lib_tests PRIVATE fiberdem_lib fiberdem_catch_main fiberdem_warnings)
 # The regression files (tests/reference/) and app/build_model.cpp, whose terms each need one.

@@ -16,6 +16,7 @@ set(FIBERDEM_PY_TESTS
   hostile_catalogue_test
   output_thread_test
   bond_lanes_test
+  resume_test
 )
 foreach(t ${FIBERDEM_PY_TESTS})
   add_test(NAME python_${t}
