@@ -15,6 +15,12 @@ ResumePoint open_run(const std::filesystem::path& run) {
         throw CheckpointError(run.string() + ": no run folder (nor " + dir.string() +
                               ".partial) to resume");
     r.dir = dir;
+    // The lock first: a live run's folder changes under a reader.
+    auto held = FolderLock::try_lock(dir);
+    if (!held)
+        throw CheckpointError(dir.string() +
+                              ": a live run is writing this folder (it holds its lock)");
+    r.lock.emplace(std::move(*held));
     const fs::path record = dir / "run.json";
     std::ifstream in(record);
     if (!in) throw CheckpointError(record.string() + ": missing: not a fiberdem run folder");

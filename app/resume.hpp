@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/checkpoint.hpp"
+#include "app/output/run_folder.hpp"
 
 namespace fiberdem::app {
 
@@ -16,11 +17,13 @@ struct ResumePoint {
     nlohmann::json info;               ///< its run.json
     Checkpoint checkpoint;
     std::filesystem::path checkpoint_path;
+    std::optional<FolderLock> lock;  ///< the folder's, as a live run holds it
 };
 
-/// Opens a run folder for a resume: RUN, or RUN.partial when RUN does not exist (a run that was
-/// stopped or killed). Throws CheckpointError naming the file when the folder, its run.json or
-/// its checkpoint is missing or unusable (read_checkpoint).
+/// Opens and locks a run folder for a resume: RUN, or RUN.partial when RUN does not exist (a
+/// run that was stopped or killed). Throws CheckpointError naming the file when the folder is
+/// locked by a live run, or it, its run.json or its checkpoint is missing or unusable
+/// (read_checkpoint).
 ResumePoint open_run(const std::filesystem::path& run);
 
 /// The folder a resumed run ends in: RUN for RUN.partial, else the folder itself.

@@ -118,7 +118,7 @@ RunStatus run_planned(const RunOptions& opt, const OutFolder& plan,
     Model model;
     std::optional<ResumePoint> resume;  // fiberdem resume: the run folder and its checkpoint
     try {
-        if (opt.resume) resume = open_run(*opt.resume);
+        if (opt.resume) resume.emplace(open_run(*opt.resume));
         scene = load_scene(resume ? resume->scene_file : opt.scene);
         if (opt.duration) scene.simulation.duration = *opt.duration;
         model = build_model(scene);
@@ -217,18 +217,10 @@ RunStatus run_planned(const RunOptions& opt, const OutFolder& plan,
     // run ends, so that a directory named OUT is always complete (app/output/run_folder.hpp).
     namespace fs = std::filesystem;
     // A resume writes into the run's folder, continuing its series (docs/output.md), under
-    // the same lock as a live run's.
+    // the same lock as a live run's (open_run).
     const fs::path final_dir = resume ? resumed_final_dir(resume->dir) : plan.target;
     try {
-        if (!resume) {
-            lock.emplace(open_partial(plan));
-        } else if (auto held = FolderLock::try_lock(resume->dir)) {
-            lock.emplace(std::move(*held));
-        } else {
-            std::cerr << "error: " << resume->dir.string()
-                      << ": a live run is writing this folder (it holds its lock)\n";
-            return RunStatus::bad_input;
-        }
+        if (!resume) lock.emplace(open_partial(plan));  // a resume's: open_run took it
     } catch (const OutFolderError& e) {
         std::cerr << "error: " << e.what() << "\n";
         return RunStatus::bad_input;

@@ -175,8 +175,11 @@ def case_sigterm(exe, tmp, scene):
     while not (partial / "particles_000001.vtu").exists() and p.poll() is None:
         check(time.time() < deadline, "SIGTERM: no output after 120 s")
         time.sleep(0.01)
+    # The live run holds its folder's lock: a resume of it is refused and changes nothing.
+    code, _, lock_err = run(exe, "resume", partial, "--steps", 10, "--quiet")
     p.send_signal(signal.SIGTERM)
     _, err = p.communicate(timeout=120)
+    check(code == 2 and "live run" in lock_err, f"resume of a live run: exit {code}: {lock_err}")
     check(p.returncode == 5, f"SIGTERM: exit {p.returncode} (expected 5): {err[-400:]}")
     check("fiberdem resume" in err, f"SIGTERM: the message does not say how to resume: {err}")
     check(not out.exists() and partial.is_dir(), "SIGTERM: the folder is not left as .partial")
