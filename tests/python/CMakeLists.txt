@@ -16,8 +16,9 @@ set(FIBERDEM_PY_TESTS
   hostile_catalogue_test
   output_thread_test
   bond_lanes_test
-  resume_test
 )
+# resume_test.py's cases run inside hostile_catalogue_test (its catalogue()); alone:
+# python3 tests/python/resume_test.py build/fiberdem .
 foreach(t ${FIBERDEM_PY_TESTS})
   add_test(NAME python_${t}
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/${t}.py

@@ -21,6 +21,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable, Optional
 
+import resume_test
 from fiberdem_test import Failure, check, read_csv
 
 EXE = Path(sys.argv[1]).resolve()
@@ -533,14 +534,24 @@ def main():
             if status == "skipped":
                 print(f"skipped {case.name}: {what}")
             results.append((case, status, what))
+        # Checkpoint and resume (resume_test.py): the resume identity on 1 and 2 threads,
+        # SIGTERM and kill -9 then resume, corrupt and mismatched checkpoints.
+        resume_rows = []
+        try:
+            resume_rows = resume_test.catalogue(EXE, SOURCE, base / "resume")
+        except (Failure, subprocess.TimeoutExpired) as e:
+            failures.append(f"resume: {e}")
     finally:
         shutil.rmtree(base, ignore_errors=True)
-    print(f"\n{len(CASES)} hostile inputs and faults\n")
+    total = len(CASES) + len(resume_rows)
+    print(f"\n{total} hostile inputs and faults\n")
     print("| case | input | exit | result | what was kept |")
     print("|---|---|---|---|---|")
     for case, status, what in results:
         print(f"| {case.name} | {case.what} | {case.code} | {status} | {what} |")
-    check_count = len(CASES) >= 40
+    for what, code, kept in resume_rows:
+        print(f"| resume | {what} | {code} | ok | {kept} |")
+    check_count = total >= 40
     if failures or not check_count:
         print(f"FAILED: {', '.join(failures)}")
         sys.exit(1)
