@@ -10,8 +10,8 @@
 
 #include "lib/force/force_term.hpp"
 #include "lib/integrate/velocity_verlet.hpp"
-#include "lib/team_size.hpp"
 #include "lib/state/state_archive.hpp"
+#include "lib/team_size.hpp"
 
 namespace fiberdem {
 
