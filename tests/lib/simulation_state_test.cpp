@@ -17,6 +17,7 @@
 #include "lib/simulation.hpp"
 #include "lib/wall/mesh_wall.hpp"
 #include "lib/wall/plane_wall.hpp"
+#include "tests/lib/falling_pile.hpp"
 #include "tests/lib/test_support.hpp"
 
 using namespace fiberdem;
@@ -26,30 +27,10 @@ namespace {
 constexpr double r = 0.5e-3, s_0 = 1.0e-3;  // [m]
 constexpr double dt = 1e-6;                 // [s]
 
-/// 60 straight fibers of 20 spheres in 6 crossed layers, falling at 0.5 m/s +- 20 % onto a
-/// floor and moving at 0.6 m/s towards a vertical mesh wall at x = 10.1 mm, each sphere jostled
-/// by up to 0.05 m/s: bonds stretched past s_max = 1.02 s_0 break.
-struct Pile {
-    Particles p;
-    Bonds bonds;
-
-    Pile() {
-        test::Random rng(3);
-        const std::vector<FiberMaterial> fm{FiberMaterial{1e7, 0.3, 0.5, 0.5}};
-        for (int f = 0; f < 60; ++f) {
-            const int layer = f / 10, row = f % 10;
-            const double z = r + 0.01e-3 + layer * (2.0 * r + 0.02e-3);
-            const double fall = -0.5 * (1.0 + 0.2 * rng.uniform(-1.0, 1.0));
-            const std::size_t first = p.size();
-            for (int k = 0; k < 20; ++k) {
-                const double along = (k - 9.5) * s_0, across = (row - 4.5) * 1.5e-3;
-                const Vec3 x = layer % 2 == 0 ? Vec3(along, across, z) : Vec3(across, along, z);
-                p.add(x, r, 1000.0, f, 0);
-                p.velocity.back() = Vec3(0.6, 0.0, fall) + rng.vector(0.05);
-            }
-            REQUIRE_FALSE(create_fiber_bonds(p, fm, {first, 20, false, 1.02 * s_0, false}, bonds));
-        }
-    }
+/// The falling pile (tests/lib/falling_pile.hpp), moving at 0.6 m/s towards a vertical mesh wall
+/// at x = 10.1 mm.
+struct Pile : test::FallingPile {
+    Pile() : FallingPile(0.6) {}
 };
 
 /// A built run: the pile, its terms and the simulation over them.

@@ -17,6 +17,7 @@
 #include "lib/parallel.hpp"
 #include "lib/simulation.hpp"
 #include "lib/wall/plane_wall.hpp"
+#include "tests/lib/falling_pile.hpp"
 #include "tests/lib/test_support.hpp"
 
 using namespace fiberdem;
@@ -25,31 +26,8 @@ namespace {
 
 constexpr double r = 0.5e-3, s_0 = 1.0e-3;  // [m]
 
-/// 60 straight fibers of 20 spheres in 6 crossed layers a few micrometres apart, falling at
-/// 0.5 m/s +- 20 % onto a floor, each sphere jostled by up to 0.05 m/s: bonds stretched past
-/// s_max = 1.02 s_0 (about a quarter of them) break.
-struct Pile {
-    Particles p;
-    Bonds bonds;
-
-    Pile() {
-        test::Random rng(3);
-        const std::vector<FiberMaterial> fm{FiberMaterial{1e7, 0.3, 0.5, 0.5}};
-        for (int f = 0; f < 60; ++f) {
-            const int layer = f / 10, row = f % 10;
-            const double z = r + 0.01e-3 + layer * (2.0 * r + 0.02e-3);
-            const double fall = -0.5 * (1.0 + 0.2 * rng.uniform(-1.0, 1.0));
-            const std::size_t first = p.size();
-            for (int k = 0; k < 20; ++k) {
-                const double along = (k - 9.5) * s_0, across = (row - 4.5) * 1.5e-3;
-                const Vec3 x = layer % 2 == 0 ? Vec3(along, across, z) : Vec3(across, along, z);
-                p.add(x, r, 1000.0, f, 0);
-                p.velocity.back() = Vec3(0.0, 0.0, fall) + rng.vector(0.05);
-            }
-            REQUIRE_FALSE(create_fiber_bonds(p, fm, {first, 20, false, 1.02 * s_0, false}, bonds));
-        }
-    }
-};
+/// The falling pile (tests/lib/falling_pile.hpp): about a quarter of its bonds break.
+using Pile = test::FallingPile;
 
 struct Outcome {
     Particles p;
