@@ -4,6 +4,7 @@
 // differences, and the largest vector of a list (the scale of a round-off tolerance).
 
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <cstddef>
 #include <functional>
 #include <numeric>
@@ -89,6 +90,67 @@ inline double central_difference(const std::function<double(double)>& f, double 
 inline const std::vector<Vec3>& world_axes() {
     static const std::vector<Vec3> axes{Vec3::UnitX(), Vec3::UnitY(), Vec3::UnitZ()};
     return axes;
+}
+
+/// The wall checks of sphere 0 against a term that `fresh()` builds anew for each evaluation
+/// (so that no tangential history carries over): its force is minus the gradient of the
+/// term's energy in its position (central differences of step h [m]), within fd_tolerance of
+/// the force, and its torque is below torque_round_off r F (a force through the centre).
+template <class MakeTerm>
+void check_force_is_energy_gradient(MakeTerm&& fresh, const Particles& p0, double dt, double h,
+                                    double fd_tolerance, double torque_round_off, double r) {
+    auto t0 = fresh();
+    const Evaluation e0 = evaluate(t0, p0, dt);
+    const double F = e0.ft.force[0].norm();
+    REQUIRE(F > 0.0);
+    for (const Vec3& e : world_axes()) {
+        const double dU = central_difference(
+            [&](double x) {
+                Particles p = p0;
+                p.position[0] += x * e;
+                auto t = fresh();
+                return evaluate(t, p, dt).energy.potential;
+            },
+            h);
+        CHECK(e0.ft.force[0].dot(e) == Approx(-dU).margin(fd_tolerance * F));
+    }
+    CHECK(e0.ft.torque[0].norm() <= torque_round_off * r * F);
+}
+
+/// From a fresh history, one evaluation's spring energy 1/2 k_t |v_t dt|^2 is quadratic in the
+/// slip velocities of sphere 0 (radius r [m]): its tangential force (perpendicular to the
+/// contact normal n) is -dU/dv / dt and its torque -dU/d(omega r) r / dt, by central
+/// differences of step h [m/s], within fd_tolerance of the force F.
+template <class MakeTerm>
+void check_slip_is_spring_gradient(MakeTerm&& fresh, const Particles& p0, const Vec3& n, double dt,
+                                   double h, double fd_tolerance, double r) {
+    auto t0 = fresh();
+    const Evaluation e0 = evaluate(t0, p0, dt);
+    const double F = e0.ft.force[0].norm();
+    REQUIRE((e0.ft.force[0] - e0.ft.force[0].dot(n) * n).norm() > 1e-3 * F);
+    const auto energy = [&](const Particles& p) {
+        auto t = fresh();
+        return evaluate(t, p, dt).energy.potential;
+    };
+    for (const Vec3& e : world_axes()) {
+        const Vec3 e_t = e - e.dot(n) * n;
+        const double dU_dv = central_difference(
+            [&](double x) {
+                Particles p = p0;
+                p.velocity[0] += x * e_t;
+                return energy(p);
+            },
+            h);
+        CHECK(e0.ft.force[0].dot(e_t) == Approx(-dU_dv / dt).margin(fd_tolerance * F));
+        const double dU_dw = central_difference(
+            [&](double x) {
+                Particles p = p0;
+                p.angular_velocity[0] += x / r * e;
+                return energy(p);
+            },
+            h);
+        CHECK(e0.ft.torque[0].dot(e) == Approx(-dU_dw * r / dt).margin(fd_tolerance * F * r));
+    }
 }
 
 }  // namespace fiberdem::test

@@ -135,23 +135,9 @@ TEST_CASE(
     for (const double delta : {2e-6, 3e-5}) {
         for (const Touch& touch : touches(delta)) {
             INFO(touch.what << ", delta = " << delta);
-            const Particles p0 = one_sphere(touch.centre);
-            MeshWallTerm t0 = term(meshes(), elastic, {elastic});
-            const Evaluation e0 = evaluate(t0, p0, dt);
-            const double F = e0.ft.force[0].norm();
-            REQUIRE(F > 0.0);
-            for (const Vec3& e : world_axes()) {
-                const double dU = central_difference(
-                    [&](double x) {
-                        Particles p = p0;
-                        p.position[0] += x * e;
-                        MeshWallTerm t = term(meshes(), elastic, {elastic});
-                        return evaluate(t, p, dt).energy.potential;
-                    },
-                    1e-4 * delta);
-                CHECK(e0.ft.force[0].dot(e) == Approx(-dU).margin(fd_tolerance * F));
-            }
-            CHECK(e0.ft.torque[0].norm() <= round_off * radius * F);
+            check_force_is_energy_gradient([&] { return term(meshes(), elastic, {elastic}); },
+                                           one_sphere(touch.centre), dt, 1e-4 * delta, fd_tolerance,
+                                           round_off, radius);
         }
     }
 }
@@ -173,37 +159,12 @@ TEST_CASE(
         const double v = 0.01 * delta / dt;  // sticking: k_t |xi| < mu F_n
         p0.velocity[0] = rng.vector(v);
         p0.angular_velocity[0] = rng.vector(v / radius);
-        MeshWallTerm t0 = term(meshes(), elastic, {elastic});
-        const Evaluation e0 = evaluate(t0, p0, dt);
-        const double F = e0.ft.force[0].norm();
-        const Vec3 n = [&] {
+        const Vec3 n = [&] {  // the contact normal: the direction of the Hertz force
             MeshWallTerm t = term(meshes(), elastic, {elastic});
             return evaluate(t, one_sphere(touch.centre), dt).ft.force[0].normalized();
         }();
-        REQUIRE((e0.ft.force[0] - e0.ft.force[0].dot(n) * n).norm() > 1e-3 * F);
-        const double h = 1e-3 * v;
-        for (const Vec3& e : world_axes()) {
-            const Vec3 e_t = e - e.dot(n) * n;
-            const double dU_dv = central_difference(
-                [&](double x) {
-                    Particles p = p0;
-                    p.velocity[0] += x * e_t;
-                    MeshWallTerm t = term(meshes(), elastic, {elastic});
-                    return evaluate(t, p, dt).energy.potential;
-                },
-                h);
-            CHECK(e0.ft.force[0].dot(e_t) == Approx(-dU_dv / dt).margin(fd_tolerance * F));
-            const double dU_dw = central_difference(
-                [&](double x) {
-                    Particles p = p0;
-                    p.angular_velocity[0] += x / radius * e;
-                    MeshWallTerm t = term(meshes(), elastic, {elastic});
-                    return evaluate(t, p, dt).energy.potential;
-                },
-                h);
-            CHECK(e0.ft.torque[0].dot(e) ==
-                  Approx(-dU_dw * radius / dt).margin(fd_tolerance * F * radius));
-        }
+        check_slip_is_spring_gradient([&] { return term(meshes(), elastic, {elastic}); }, p0, n, dt,
+                                      1e-3 * v, fd_tolerance, radius);
     }
 }
 
