@@ -2,7 +2,7 @@
 open_in_paraview.py (the ParaView GUI). Needs ParaView's Python (paraview.simple); tested with
 ParaView 5.11.
 
-A run directory holds particles.pvd, bonds.pvd and, with walls, walls.pvd (README.md, "Output").
+A run directory holds particles.pvd, bonds.pvd and, with walls, walls.pvd (docs/output.md).
 The pipeline:
 
   bonds.pvd ───── CellDatatoPointData ──┐
@@ -23,7 +23,7 @@ from pathlib import Path
 from paraview import simple as pv
 from vtkmodules.vtkIOXML import vtkXMLUnstructuredGridReader
 
-# Units of the cell arrays of bonds_NNNNNN.vtu (README.md, "Output"), for the colour bar.
+# Units of the cell arrays of bonds_NNNNNN.vtu (docs/output.md), for the colour bar.
 BOND_ARRAYS = {
     "normal_force": "N",
     "shear_force": "N",

@@ -221,7 +221,7 @@ void check_particles_file(const fs::path& path, const Particles& p, const ForceT
 }
 
 /// A file without cells holds one polygon of no points, -1 in the integer cell arrays and NaN in
-/// the real ones, uncompressed: so meshio 5.0 reads it (README.md, "Output").
+/// the real ones, uncompressed: so meshio 5.0 reads it (docs/output.md).
 void check_no_bonds_file(const fs::path& path, vtkUnstructuredGrid* grid) {
     REQUIRE(grid->GetNumberOfCells() == 1);
     CHECK(grid->GetCellType(0) == VTK_POLYGON);

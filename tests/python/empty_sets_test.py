@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Output files of empty sets read everywhere (issue 19): the bonds files of a pair whose only
 bond breaks. meshio 5.0 cannot read a VTU file with NumberOfCells="0", so a file without cells
-holds one polygon of no points with bond_id -1 and NaN values (README.md, "Output"). Every
+holds one polygon of no points with bond_id -1 and NaN values (docs/output.md). Every
 bonds file must read in meshio and in VTK's own XML reader, with the spheres as its points and
 the bond line (one, then none) as its cells; ParaView's render.py must draw the run's last
 output, whose bond is broken. (A scene cannot have no bonds at all: a fiber has two spheres or
