@@ -144,13 +144,23 @@ std::uint64_t scene_hash(const Scene& scene, const Model& model, double dt) {
 
 void write_checkpoint(const std::filesystem::path& path, const CheckpointHeader& header,
                       const StateArchive& state) {
-    Writer payload;
-    payload.value(static_cast<std::uint32_t>(state.entries().size()));
+    // The payload goes to the file piece by piece, from the archive's own arrays: a copy of it
+    // in one buffer would double the checkpoint's share of the peak memory (the state again).
+    // Its length and checksum, which the header holds, are computed over the same pieces first.
+    std::vector<Writer> heads;  // per entry: its name, element size and byte count
+    heads.reserve(state.entries().size());
+    Writer count;
+    count.value(static_cast<std::uint32_t>(state.entries().size()));
+    std::uint64_t payload_bytes = count.bytes.size();
+    std::uint64_t payload_hash = fnv1a(count.bytes.data(), count.bytes.size());
     for (const auto& [name, e] : state.entries()) {
-        payload.string(name);
-        payload.value(e.element_size);
-        payload.value(static_cast<std::uint64_t>(e.bytes.size()));
-        payload.raw(e.bytes.data(), e.bytes.size());
+        Writer& w = heads.emplace_back();
+        w.string(name);
+        w.value(e.element_size);
+        w.value(static_cast<std::uint64_t>(e.bytes.size()));
+        payload_hash = fnv1a(w.bytes.data(), w.bytes.size(), payload_hash);
+        payload_hash = fnv1a(e.bytes.data(), e.bytes.size(), payload_hash);
+        payload_bytes += w.bytes.size() + e.bytes.size();
     }
     Writer head;
     head.raw(magic, sizeof magic);
@@ -162,8 +172,8 @@ void write_checkpoint(const std::filesystem::path& path, const CheckpointHeader&
     head.value(header.step);
     head.value(header.time);
     head.value(header.dt);
-    head.value(static_cast<std::uint64_t>(payload.bytes.size()));
-    head.value(fnv1a(payload.bytes.data(), payload.bytes.size()));
+    head.value(payload_bytes);
+    head.value(payload_hash);
     head.string(header.version);
     head.value(fnv1a(head.bytes.data(), head.bytes.size()));
 
@@ -171,8 +181,15 @@ void write_checkpoint(const std::filesystem::path& path, const CheckpointHeader&
     tmp += ".tmp";
     const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
     if (fd < 0) throw std::runtime_error(tmp.string() + ": cannot create: " + std::strerror(errno));
-    const bool ok = write_all(fd, head.bytes.data(), head.bytes.size()) &&
-                    write_all(fd, payload.bytes.data(), payload.bytes.size()) && ::fsync(fd) == 0;
+    bool ok = write_all(fd, head.bytes.data(), head.bytes.size()) &&
+              write_all(fd, count.bytes.data(), count.bytes.size());
+    std::size_t k = 0;
+    for (const auto& [name, e] : state.entries()) {
+        ok = ok && write_all(fd, heads[k].bytes.data(), heads[k].bytes.size()) &&
+             write_all(fd, e.bytes.data(), e.bytes.size());
+        ++k;
+    }
+    ok = ok && ::fsync(fd) == 0;
     const int err = errno;
     if (::close(fd) != 0 || !ok) {
         ::unlink(tmp.c_str());
