@@ -45,11 +45,13 @@ struct MemoryEstimate {
 };
 
 /// Bytes per sphere and per bond of a running model: the state, forces, the time loop's copies,
-/// the neighbour list with its contacts and an output step's arrays. Measured: 350 B per sphere
-/// with its bond (bench/fiber_pile, 50,000 spheres before they touch, peak RSS less that of an
-/// empty run); the rest is room for the contacts of a dense pile.
-inline constexpr double bytes_per_sphere = 800.0;
-inline constexpr double bytes_per_bond = 200.0;
+/// the neighbour list with its contacts and an output step's arrays. Measured: 350-380 B per
+/// sphere with its bond (bench/fiber_pile, 50,000 spheres, peak RSS less that of an empty run),
+/// 530 with the output thread's copy (runs below 128 MiB of it, docs/performance.md); the rest
+/// is room for the contacts of a dense pile, 32 B per listed pair. Not much more: a scene that
+/// fits the machine must not be refused.
+inline constexpr double bytes_per_sphere = 500.0;
+inline constexpr double bytes_per_bond = 100.0;
 
 /// The estimate for `spheres` spheres and `bonds` bonds.
 MemoryEstimate estimate_memory(double spheres, double bonds);

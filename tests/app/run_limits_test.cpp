@@ -59,11 +59,11 @@ TEST_CASE("run limits: the output interval is a whole number of steps, at least 
 
 TEST_CASE("run limits: the memory estimate refuses what the machine cannot hold", "[run_limits]") {
     const MemoryEstimate e = estimate_memory(1e9, 1e9);
-    CHECK(e.bytes == 1e9 * bytes_per_sphere + 1e9 * bytes_per_bond);
+    CHECK(e.bytes == 1e9 * bytes_per_sphere + 1e9 * bytes_per_bond);  // 500 + 100 B
     const auto refused = check_memory("fibers[0]", e, 8e9);
     REQUIRE(refused);
     CHECK_THAT(*refused, Catch::Contains("fibers[0]: about 1e+09 spheres and 1e+09 bonds") &&
-                             Catch::Contains("1 TB") && Catch::Contains("8 GB available"));
+                             Catch::Contains("600 GB") && Catch::Contains("8 GB available"));
     CHECK_FALSE(check_memory("fibers[0]", estimate_memory(1e3, 1e3), 8e9));
     CHECK_FALSE(check_memory("fibers[0]", e, std::nullopt));  // unknown: not refused
     const auto available = available_memory();
