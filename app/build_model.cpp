@@ -382,8 +382,8 @@ std::vector<std::unique_ptr<ForceTerm>> assemble_terms(const Scene& scene, Model
     if (!model.mesh_walls.empty())
         terms.push_back(std::make_unique<MeshWallTerm>(mesh_walls(scene, model),
                                                        model.contact_materials, v_impact));
-    // The sphere contacts last: their forces on other threads' spheres come after the team's
-    // barrier, and a thread kicks its other spheres while it waits there (Simulation::step).
+    // The order of the terms is the order of every sphere's sum: the regression files and
+    // earlier runs' checkpoints hold the bits of this one.
     if (const auto why = sphere_contacts_needed(scene, model)) {
         double r_max = 0.0;
         for (const double r : model.particles.radius) r_max = std::max(r_max, r);

@@ -389,14 +389,10 @@ RunStatus run_planned(const RunOptions& opt, const OutFolder& plan,
     const StopSignals stop_signals;
     for (long s = first_step + 1; s <= steps; ++s) {
         bond_updates += static_cast<double>(intact);  // the bonds intact when the step begins
-        // A stop asked by a signal: this step completes the state (no fused drift), then the
-        // loop ends with a checkpoint.
+        // A stop asked by a signal: the loop ends after this step with a checkpoint.
         const bool stop = StopSignals::requested();
         const bool checkpoint_now = stop || s % checkpoint_every == 0;
-        // Nothing reads the spheres until the next step unless this step is an output's or a
-        // checkpoint's: the next step's drift may then run in this one's thread team
-        // (Simulation::step).
-        sim.step(s < steps && s % output_every != 0 && !checkpoint_now);
+        sim.step();
         intact = model.bonds.size() - model.bonds.broken;
         if (opt.profile) {
             contact_updates += static_cast<double>(contact_terms.sphere_contacts());

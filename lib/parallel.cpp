@@ -2,6 +2,7 @@
 
 #include <sched.h>
 
+#include <atomic>
 #include <chrono>
 #include <thread>
 
@@ -46,23 +47,27 @@ constexpr Clock::duration spin_limit = std::chrono::microseconds(20);
 /// teams takes microseconds, an output milliseconds.
 constexpr Clock::duration idle_limit = std::chrono::microseconds(200);
 
-template <class Ready>
-void wait_until(Ready&& ready) {
-    wait_for(ready, spin_limit, Clock::duration::max());
+/// True on a thread while it runs a loop's job: a loop started from there runs on it alone.
+thread_local bool in_loop = false;
+
+double seconds(Clock::time_point from, Clock::time_point to) {
+    return std::chrono::duration<double>(to - from).count();
 }
 
-/// True on a thread while it runs a team's job: a team started from there runs as a team of one.
-thread_local bool in_team = false;
+/// A thread's own counters, each on its own cache line.
+struct alignas(64) ThreadSlot {
+    std::atomic<std::uint64_t> done{0};  ///< the last run this thread has finished
+    double busy = 0.0;                   ///< seconds in jobs since the last balance
+    double worked = 0.0;                 ///< seconds in jobs in all
+};
 
-/// The threads of the teams, started once per thread count: thread 0 is the caller of run(),
-/// threads 1 ... size - 1 wait for the runs. A run publishes the job and a new run number; each
-/// thread runs the job and records the number as done.
+/// The threads, started once per thread count: thread 0 is the caller of run(), threads
+/// 1 ... size - 1 wait for the runs. A run publishes the job and a new run number; each thread
+/// runs the job and records the number as done.
 class TeamThreads {
   public:
     explicit TeamThreads(std::size_t size)
-        : size_(size),
-          counts_(std::make_unique<BarrierCount[]>(size)),
-          done_(std::make_unique<BarrierCount[]>(size)) {
+        : size_(size), slots_(std::make_unique<ThreadSlot[]>(size)) {
         threads_.reserve(size - 1);
         for (std::size_t t = 1; t < size; ++t) threads_.emplace_back([this, t] { serve(t); });
     }
@@ -76,35 +81,43 @@ class TeamThreads {
     TeamThreads& operator=(const TeamThreads&) = delete;
 
     std::size_t size() const { return size_; }
+    ThreadSlot& slot(std::size_t t) { return slots_[t]; }
 
     /// job on every thread; returns when all are done. An exception escaping a job ends the
-    /// program (std::terminate), as in an OpenMP region: the other threads may be waiting for
-    /// this one at a barrier.
-    void run(void (*job)(void*, const Team&), void* context) noexcept {
+    /// program (std::terminate), as in an OpenMP region.
+    void run(void (*job)(void*, std::size_t), void* context) noexcept {
         job_ = job;
         context_ = context;
         const std::uint64_t r = runs_.load(std::memory_order_relaxed) + 1;
         // A release store, not seq_cst: a seq_cst store would stall this thread until the
         // other cores' copies of the line are gone. A thread that falls asleep just as this
         // reads sleeping_ can then miss the wake-up; the wait for the end wakes it again.
+        const Clock::time_point start = Clock::now();
         runs_.store(r, std::memory_order_release);
         if (sleeping_.load(std::memory_order_relaxed) > 0) runs_.notify_all();
-        in_team = true;
-        job(context, Team{0, size_, nullptr, counts_.get()});
-        in_team = false;
+        in_loop = true;
+        job(context, 0);
+        in_loop = false;
+        const double own = seconds(start, Clock::now());
+        slots_[0].busy += own;
+        slots_[0].worked += own;
         for (std::size_t t = 1; t < size_; ++t) {
-            const auto done = [&] { return done_[t].passed.load(std::memory_order_acquire) >= r; };
+            const auto done = [&] { return slots_[t].done.load(std::memory_order_acquire) >= r; };
             if (wait_for(done, spin_limit, std::chrono::microseconds(100))) continue;
             while (!done()) {
                 if (sleeping_.load() > 0) runs_.notify_all();
                 std::this_thread::yield();
             }
         }
+        wall_ += seconds(start, Clock::now());
     }
+    /// Seconds from the start of a run to the end of its last job, in all runs.
+    double wall() const { return wall_; }
 
   private:
     void serve(std::size_t index) {
         std::uint64_t seen = 0;
+        ThreadSlot& mine = slots_[index];
         for (;;) {
             std::uint64_t r = seen;
             const auto started = [&] {
@@ -118,37 +131,69 @@ class TeamThreads {
             }
             if (stop_.load()) return;
             seen = r;
-            in_team = true;
-            job_(context_, Team{index, size_, nullptr, counts_.get()});
-            in_team = false;
-            done_[index].passed.store(r, std::memory_order_release);
+            const Clock::time_point start = Clock::now();
+            in_loop = true;
+            job_(context_, index);
+            in_loop = false;
+            const double own = seconds(start, Clock::now());
+            mine.busy += own;
+            mine.worked += own;
+            mine.done.store(r, std::memory_order_release);
         }
     }
 
     std::size_t size_;
-    std::unique_ptr<BarrierCount[]> counts_;  // barriers passed, per thread (Team::barrier)
-    std::unique_ptr<BarrierCount[]> done_;    // the last run done, per thread
+    std::unique_ptr<ThreadSlot[]> slots_;
+    double wall_ = 0.0;
     // The run, on one cache line: a waiting thread gets the job with the number in one
     // transfer between the cores. job_ and context_ are written before runs_ (release).
     alignas(64) std::atomic<std::uint64_t> runs_{0};  // runs started
-    void (*job_)(void*, const Team&) = nullptr;
+    void (*job_)(void*, std::size_t) = nullptr;
     void* context_ = nullptr;
     std::atomic<bool> stop_{false};
     alignas(64) std::atomic<int> sleeping_{0};  // threads asleep in serve
     std::vector<std::thread> threads_;
 };
 
-/// The process's thread count, its threads (started at the first team) and their division
-/// of the work.
+/// The split of the loops between the threads: thread t takes blocks [first[t], first[t + 1])
+/// of `blocks` blocks.
+struct Split {
+    std::size_t blocks = 0;
+    std::vector<std::size_t> first;
+    std::uint64_t version = 0;  ///< raised at every change
+};
+
+/// The process's thread count, its threads (started at the first loop on more than one) and
+/// their split of the work.
 struct Threads {
     int count = 0;  // 0: not set yet (all cores)
     std::unique_ptr<TeamThreads> team;
-    TeamCut cut;
+    Split split;
+    // What the teams before the current one waited, per thread (thread_wait_seconds).
+    std::vector<double> waited_before;
+
+    /// Ends the current team (its threads stop), keeping its account of the waits.
+    void end_team() {
+        if (!team) return;
+        if (waited_before.size() < team->size()) waited_before.resize(team->size(), 0.0);
+        for (std::size_t k = 0; k < team->size(); ++k)
+            waited_before[k] += team->wall() - team->slot(k).worked;
+        team.reset();
+    }
 };
 
 Threads& threads() {
     static Threads t;
     return t;
+}
+
+void set_split(std::size_t blocks, std::vector<std::size_t> first) {
+    Split& split = threads().split;
+    if (first.empty()) blocks = 0;
+    if (split.blocks == blocks && split.first == first) return;
+    split.blocks = blocks;
+    split.first = std::move(first);
+    ++split.version;
 }
 
 }  // namespace
@@ -157,20 +202,9 @@ void set_thread_count(int count) {
     Threads& t = threads();
     count = count < 1 ? 1 : count;
     if (count == t.count) return;
-    t.team.reset();
+    t.end_team();
     t.count = count;
 }
-
-void set_team_cut(std::size_t blocks, std::vector<std::size_t> first) {
-    TeamCut& cut = threads().cut;
-    if (first.empty()) blocks = 0;
-    if (cut.blocks == blocks && cut.first == first) return;
-    cut.blocks = blocks;
-    cut.first = std::move(first);
-    ++cut.version;
-}
-
-const TeamCut& team_cut() { return threads().cut; }
 
 std::vector<std::size_t> balanced_cut(std::vector<std::size_t> cut,
                                       const std::vector<double>& work) {
@@ -198,34 +232,69 @@ int available_cores() {
     return n > 0 ? static_cast<int>(n) : 1;
 }
 
-void Team::arrive() const {
-    if (size == 1) return;
-    std::atomic<std::uint64_t>& mine = counts[index].passed;
-    mine.store(mine.load(std::memory_order_relaxed) + 1, std::memory_order_release);
+Range range_of(std::size_t n, std::size_t index, std::size_t count) {
+    const std::size_t blocks = block_count(n);
+    std::size_t first = 0, last = 0;
+    if (const Split& split = threads().split;
+        split.blocks == blocks && split.first.size() == count + 1) {
+        first = split.first[index];
+        last = split.first[index + 1];
+    } else {
+        const std::size_t q = blocks / count, r = blocks % count;
+        first = index * q + (index < r ? index : r);
+        last = first + q + (index < r ? 1 : 0);
+    }
+    const auto at = [n](std::size_t block) {
+        return block * parallel_block < n ? block * parallel_block : n;
+    };
+    return Range{at(first), at(last), index, count};
 }
 
-void Team::wait() const {
-    if (size == 1) return;
-    const auto from = waited != nullptr ? Clock::now() : Clock::time_point{};
-    const std::uint64_t k = counts[index].passed.load(std::memory_order_relaxed);
-    for (std::size_t t = 0; t < size; ++t) {
-        if (t == index) continue;
-        wait_until([&] { return counts[t].passed.load(std::memory_order_acquire) >= k; });
+std::uint64_t split_version() { return threads().split.version; }
+
+void reset_split() { set_split(0, {}); }
+
+bool balance_threads(std::size_t n) {
+    Threads& t = threads();
+    const std::size_t count = range_count(n);
+    if (count < 2 || !t.team || t.team->size() != count) return false;
+    const std::size_t blocks = block_count(n);
+    std::vector<std::size_t> cut(count + 1);
+    std::vector<double> busy(count);
+    for (std::size_t k = 0; k < count; ++k) {
+        cut[k] = range_of(n, k, count).begin / parallel_block;
+        busy[k] = t.team->slot(k).busy;
+        t.team->slot(k).busy = 0.0;
     }
-    if (waited != nullptr) *waited += std::chrono::duration<double>(Clock::now() - from).count();
+    cut[count] = blocks;
+    const std::vector<std::size_t> moved = balanced_cut(cut, busy);
+    if (moved == cut) return false;
+    set_split(blocks, moved);
+    return true;
+}
+
+std::vector<double> thread_wait_seconds() {
+    Threads& t = threads();
+    std::vector<double> w = t.waited_before;
+    if (!t.team) return w;
+    // Every loop ends when its last thread does: the others wait for it.
+    if (w.size() < t.team->size()) w.resize(t.team->size(), 0.0);
+    for (std::size_t k = 0; k < t.team->size(); ++k)
+        w[k] += t.team->wall() - t.team->slot(k).worked;
+    return w;
 }
 
 namespace detail {
 
-void run_on_team(std::size_t size, void (*job)(void*, const Team&), void* context) {
+void run_ranges(std::size_t count, void (*job)(void*, std::size_t), void* context) {
     Threads& t = threads();
-    if (size <= 1 || in_team) {
-        job(context, Team{});
+    if (count <= 1 || in_loop) {
+        for (std::size_t k = 0; k < count; ++k) job(context, k);
         return;
     }
-    if (!t.team || t.team->size() != size) {
-        t.team.reset();
-        t.team = std::make_unique<TeamThreads>(size);
+    if (!t.team || t.team->size() != count) {
+        t.end_team();
+        t.team = std::make_unique<TeamThreads>(count);
     }
     t.team->run(job, context);
 }

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <functional>
 #include <sstream>
 #include <stdexcept>
 
@@ -25,13 +24,8 @@ Momentum momentum(const Particles& p) {
 Simulation::Simulation(Particles& p, std::vector<std::unique_ptr<ForceTerm>> terms, double dt,
                        double energy_floor)
     : p_(p), terms_(std::move(terms)), dt_(dt), energy_floor_(energy_floor) {
-    for (const auto& term : terms_)
-        if (TeamForceTerm* t = term->team_term()) team_terms_.push_back(t);
-    if (team_terms_.size() != terms_.size()) team_terms_.clear();
-    for (const auto& term : terms_)
-        if (term->watches_drift()) drift_watchers_.push_back(term.get());
     // No time passes in the initial evaluation: contact histories must not advance.
-    const TermEnergy e = evaluate_forces(0.0);
+    const TermEnergy e = evaluate_forces(StepContext{time_, 0.0});
     energy_.kinetic = kinetic_energy(p_);
     energy_.elastic = e.potential;
     energy_.external = e.external;
@@ -70,141 +64,21 @@ double seconds(Clock::time_point from, Clock::time_point to) {
 
 }  // namespace
 
-TermEnergy Simulation::evaluate_forces(double dt) {
+TermEnergy Simulation::evaluate_forces(const StepContext& ctx) {
     // The accumulators start at zero: kick_drift zeroes them once it has used the old forces
     // (which saves a pass over the spheres), and a new size starts from zero.
-    const std::size_t n = p_.size();
-    if (ft_.force.size() != n) ft_.reset(n);
+    if (ft_.force.size() != p_.size()) ft_.reset(p_.size());
     TermEnergy sum;
-    const StepContext ctx{time_, dt};
-    if (!profiling_) {
-        for (auto& term : terms_) sum += term->compute(p_, ft_, ctx);
-        return sum;
-    }
-    auto t = Clock::now();
     for (std::size_t k = 0; k < terms_.size(); ++k) {
+        const auto t = profiling_ ? Clock::now() : Clock::time_point{};
         sum += terms_[k]->compute(p_, ft_, ctx);
-        const auto now = Clock::now();
-        profile_.term_seconds[k] += seconds(t, now);
-        t = now;
+        if (profiling_) profile_.term_seconds[k] += seconds(t, Clock::now());
     }
-    return sum;
-}
-
-std::function<void(std::size_t, std::size_t, double)> Simulation::start_drift_watch() {
-    for (ForceTerm* w : drift_watchers_) w->before_drift(p_);
-    return [this](std::size_t begin, std::size_t end, double moved) {
-        for (ForceTerm* w : drift_watchers_) w->after_drift(p_, begin, end, moved);
-    };
-}
-
-TermEnergy Simulation::evaluate_forces_and_kick(VelocityVerlet::Motion& motion, bool drift_next) {
-    const std::size_t n = p_.size();
-    if (ft_.force.size() != n) ft_.reset(n);
-    const StepContext ctx{time_, dt_};
-    auto t = profiling_ ? Clock::now() : Clock::time_point{};
-    auto lap = [&](double& seconds_of_part) {  // on one thread only
-        if (!profiling_) return;
-        const auto now = Clock::now();
-        seconds_of_part += seconds(t, now);
-        t = now;
-    };
-    std::vector<double>& term_seconds = profile_.term_seconds;
-    const std::size_t k_end = team_terms_.size();
-    for (std::size_t k = 0; k < k_end; ++k) {
-        team_terms_[k]->prepare(p_, ctx);
-        lap(term_seconds[k]);
-    }
-    integrator_.prepare_kick(p_);
-    std::function<void(std::size_t, std::size_t, double)> watch;
-    if (drift_next) {
-        watch = start_drift_watch();
-        integrator_.prepare_drift(p_);
-    }
-    std::vector<double>& waits = profile_.thread_wait_seconds;
-    if (profiling_ && waits.size() < static_cast<std::size_t>(thread_count()))
-        waits.resize(static_cast<std::size_t>(thread_count()), 0.0);
-    // A term that adds forces after the team's barrier (the contacts' terms for later threads'
-    // spheres) does so at once, unless it is the last: then each thread kicks the blocks that
-    // no other thread reads, and that get no more forces, while it would wait at the barrier
-    // for the others (TeamForceTerm::hold_blocks), and the rest after it.
-    const auto two_stage = [](const TeamForceTerm* t) {
-        return t->reads() == TeamForceTerm::Reads::any_sphere_then_barrier;
-    };
-    const bool last_two_stage = k_end > 0 && two_stage(team_terms_[k_end - 1]);
-    const std::size_t team_size = team_size_for(n);
-    bool wait = false;
-    if (team_size > 1) {
-        held_.assign(block_count(n), 0);
-        for (const TeamForceTerm* term : team_terms_) term->hold_blocks(team_size, held_);
-        wait = last_two_stage || std::find(held_.begin(), held_.end(), 1) != held_.end();
-    }
-    if (work_.size() < team_size) work_.resize(team_size);
-    const auto team_start = team_choice_ ? Clock::now() : Clock::time_point{};
-    run_team(n, [&](const Team& shared) {
-        Team team = shared;
-        ThreadWork& work = work_[team.index];
-        const auto start = team.size > 1 ? Clock::now() : Clock::time_point{};
-        const double waited_before = work.waited;
-        if (team.size > 1) team.waited = &work.waited;
-        const auto kick = [&](BlockFilter filter) {
-            if (drift_next)
-                integrator_.kick_then_drift_team(p_, ft_, dt_, team, watch, filter);
-            else
-                integrator_.kick_team(p_, ft_, dt_, team, filter);
-        };
-        for (std::size_t k = 0; k < k_end; ++k) {
-            TeamForceTerm* term = team_terms_[k];
-            term->compute_team(p_, ft_, ctx, team);
-            if (team.size > 1 && two_stage(term) && k + 1 < k_end) {
-                team.barrier();
-                term->after_barrier(p_, ft_, ctx, team);
-            }
-            if (team.index == 0) lap(term_seconds[k]);
-        }
-        if (team.size == 1) {
-            kick(BlockFilter{});
-        } else {
-            // Every term writes only this thread's spheres: their forces are complete once
-            // this thread's terms are done, except in the held blocks. The others need nothing
-            // more from this thread before the barrier: it arrives first, so that its kicks do
-            // not keep them waiting.
-            if (wait) team.arrive();
-            kick(BlockFilter{held_.data(), 0});
-            if (team.index == 0) lap(profile_.integration_seconds);
-            if (wait) team.wait();
-            if (last_two_stage) {
-                team_terms_[k_end - 1]->after_barrier(p_, ft_, ctx, team);
-                if (team.index == 0) lap(term_seconds[k_end - 1]);
-            }
-            kick(BlockFilter{held_.data(), 1});
-        }
-        if (team.size > 1)
-            work.busy += seconds(start, Clock::now()) - (work.waited - waited_before);
-        if (profiling_ && team.size > 1) {
-            team.barrier();  // the wait for the last thread to finish counts as the team's too
-            waits[team.index] += work.waited - waited_before;
-        }
-        if (team.index == 0) lap(profile_.integration_seconds);
-    });
-    if (team_choice_ && n >= default_grain) {  // a loop that runs on a team at all
-        team_choice_->record(seconds(team_start, Clock::now()));
-        if (static_cast<int>(team_choice_->size()) != thread_count())
-            set_thread_count(static_cast<int>(team_choice_->size()));
-    }
-    if (team_size > 1 && ++steps_since_balance_ == balance_interval) balance(n, team_size);
-    TermEnergy sum;
-    for (std::size_t k = 0; k < k_end; ++k) {
-        sum += team_terms_[k]->finish();
-        lap(term_seconds[k]);
-    }
-    motion = integrator_.kick_total();
-    lap(profile_.integration_seconds);
     return sum;
 }
 
 Simulation::~Simulation() {
-    set_team_cut(0, {});
+    reset_split();
     if (team_choice_ && team_choice_->size() == 1) set_thread_count(most_threads_);
 }
 
@@ -213,51 +87,24 @@ void Simulation::choose_team_size() {
     team_choice_.emplace(static_cast<std::size_t>(most_threads_));
 }
 
-void Simulation::balance(std::size_t n, std::size_t team) {
-    steps_since_balance_ = 0;
-    const std::size_t blocks = block_count(n);
-    if (cut_.size() != team + 1 || cut_.back() != blocks) {
-        cut_.assign(team + 1, 0);
-        for (std::size_t t = 0; t < team; ++t) cut_[t + 1] = team_blocks(blocks, t, team).second;
-    }
-    std::vector<double> busy(team);
-    for (std::size_t t = 0; t < team; ++t) busy[t] = work_[t].busy;
-    std::vector<std::size_t> cut = balanced_cut(cut_, busy);
-    for (ThreadWork& w : work_) w.busy = 0.0;
-    if (cut != cut_) ++profile_.cut_moves;
-    cut_ = std::move(cut);
-    set_team_cut(blocks, cut_);
-}
-
-std::vector<std::size_t> Simulation::thread_spheres() const {
-    const std::size_t team = work_.size(), n = p_.size();  // work_: one per thread of the team
-    if (team < 2) return {};
-    std::vector<std::size_t> first(team + 1, n);
-    for (std::size_t t = 0; t < team; ++t) first[t] = team_range(n, t, team).first;
-    return first;
-}
-
-void Simulation::step(bool then_step) {
-    const auto t0 = profiling_ ? Clock::now() : Clock::time_point{};
-    if (drifted_)
-        drifted_ = false;  // the last step's team did it
-    else
-        integrator_.kick_drift(p_, ft_, dt_, start_drift_watch());
+void Simulation::step() {
+    const auto start = Clock::now();
+    integrator_.kick_drift(p_, ft_, dt_, moved_);
     ++steps_;
     time_ = static_cast<double>(steps_) * dt_;  // no accumulated round-off
-    if (profiling_) profile_.integration_seconds += seconds(t0, Clock::now());
-    TermEnergy e;
-    VelocityVerlet::Motion motion;
-    if (!team_terms_.empty()) {
-        // One thread team for all the terms and the kick (and the next step's drift).
-        e = evaluate_forces_and_kick(motion, then_step);
-        drifted_ = then_step;
-    } else {
-        e = evaluate_forces(dt_);
-        const auto t2 = profiling_ ? Clock::now() : Clock::time_point{};
-        motion = integrator_.kick(p_, ft_, dt_);
-        if (profiling_) profile_.integration_seconds += seconds(t2, Clock::now());
-    }
+    const auto forces_start = profiling_ ? Clock::now() : Clock::time_point{};
+    const TermEnergy e = evaluate_forces(StepContext{time_, dt_, &moved_});
+    const auto kick_start = profiling_ ? Clock::now() : Clock::time_point{};
+    const VelocityVerlet::Motion motion = integrator_.kick(p_, ft_, dt_);
+    book(e, motion);
+    check();
+    const auto end = Clock::now();
+    if (profiling_)
+        profile_.integration_seconds += seconds(start, forces_start) + seconds(kick_start, end);
+    adapt_threads(seconds(start, end));
+}
+
+void Simulation::book(const TermEnergy& e, const VelocityVerlet::Motion& motion) {
     energy_.kinetic = motion.kinetic;
     momentum_ = motion.momentum;
     energy_.elastic = e.potential;
@@ -269,7 +116,37 @@ void Simulation::step(bool then_step) {
     dissipation_power_ = e.dissipation;
     energy_.work += 0.5 * dt_ * (work_power_ + e.work);
     work_power_ = e.work;
-    check();
+}
+
+void Simulation::adapt_threads(double step_seconds) {
+    const std::size_t n = p_.size();
+    most_ranges_ = std::max(most_ranges_, range_count(n));
+    if (range_count(n) > 1 && ++steps_since_balance_ >= balance_interval) {
+        steps_since_balance_ = 0;
+        if (balance_threads(n)) ++profile_.cut_moves;
+    }
+    if (team_choice_ && n >= default_grain) {  // a step that runs on more than one thread at all
+        team_choice_->record(step_seconds);
+        if (static_cast<int>(team_choice_->size()) != thread_count())
+            set_thread_count(static_cast<int>(team_choice_->size()));
+    }
+}
+
+Simulation::Profile Simulation::profile() const {
+    Profile p = profile_;
+    p.thread_wait_seconds = fiberdem::thread_wait_seconds();
+    for (std::size_t t = 0; t < p.thread_wait_seconds.size() && t < waits_at_enable_.size(); ++t)
+        p.thread_wait_seconds[t] -= waits_at_enable_[t];
+    if (p.thread_wait_seconds.size() < 2) p.thread_wait_seconds.clear();
+    return p;
+}
+
+std::vector<std::size_t> Simulation::thread_spheres() const {
+    const std::size_t n = p_.size(), count = most_ranges_;
+    if (count < 2) return {};
+    std::vector<std::size_t> first(count + 1, n);
+    for (std::size_t t = 0; t < count; ++t) first[t] = range_of(n, t, count).begin;
+    return first;
 }
 
 void Simulation::check() {
@@ -324,10 +201,7 @@ std::vector<char> term_names(const std::vector<std::unique_ptr<ForceTerm>>& term
 }  // namespace
 
 StateArchive Simulation::export_state() const {
-    if (!state_complete())
-        throw std::logic_error(
-            "Simulation::export_state: the state is not complete (the next step's drift has run, "
-            "or the run diverged)");
+    if (divergence_) throw std::logic_error("Simulation::export_state: the run diverged");
     StateArchive a;
     a.put("simulation.terms", term_names(terms_));
     a.put_value<std::uint64_t>("simulation.steps", steps_);
@@ -348,7 +222,8 @@ StateArchive Simulation::export_state() const {
               energy_.broken_bonds, dissipation_power_, work_power_, max_wall_work_, initial_total_,
               initial_internal_, max_external_work_, initial_external_, initial_internal_cm_});
     a.put_value("simulation.momentum", momentum_);
-    for (std::size_t k = 0; k < terms_.size(); ++k) terms_[k]->export_state(a, term_prefix(k));
+    for (std::size_t k = 0; k < terms_.size(); ++k)
+        if (const TermState* t = terms_[k]->state()) t->export_state(a, term_prefix(k));
     return a;
 }
 
@@ -385,8 +260,9 @@ void Simulation::import_state(const StateArchive& in) {
     initial_external_ = e[12];
     initial_internal_cm_ = e[13];
     momentum_ = in.get_value<Vec3>("simulation.momentum");
-    for (std::size_t k = 0; k < terms_.size(); ++k) terms_[k]->import_state(in, term_prefix(k));
-    drifted_ = false;
+    for (std::size_t k = 0; k < terms_.size(); ++k)
+        if (TermState* t = terms_[k]->state()) t->import_state(in, term_prefix(k));
+    moved_.clear();
     divergence_.reset();
 }
 

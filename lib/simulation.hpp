@@ -2,7 +2,6 @@
 // The time loop of one run: the assembled force terms, the integrator, the energy balance and
 // the divergence check (DESIGN.md §1, §5). Writers read it; they never change it.
 
-#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -10,6 +9,7 @@
 
 #include "lib/force/force_term.hpp"
 #include "lib/integrate/velocity_verlet.hpp"
+#include "lib/parallel.hpp"
 #include "lib/state/state_archive.hpp"
 #include "lib/team_size.hpp"
 
@@ -39,17 +39,15 @@ class Simulation {
     /// round-off, never divergence.
     Simulation(Particles& p, std::vector<std::unique_ptr<ForceTerm>> terms, double dt,
                double energy_floor);
-    /// Gives the team's cut back (set_team_cut): it was this run's.
+    /// Gives the balanced split of the threads back (reset_split): it was this run's.
     ~Simulation();
     Simulation(const Simulation&) = delete;
     Simulation& operator=(const Simulation&) = delete;
 
-    /// Advances one step of dt. Afterwards divergence() tells whether the new state is bad.
-    /// then_step: the caller's next call is step() again, with nothing reading or changing the
-    /// spheres in between (no output): the next step's half kick and drift then run at the end
-    /// of this one, on each block of spheres right after its kick, while the block is in
-    /// cache (the same bits). Without a thread team (mesh walls) it changes nothing.
-    void step(bool then_step = false);
+    /// Advances one step of dt: half kick and drift, forces, half kick, then the energy
+    /// balance and its check (DESIGN.md §5). Afterwards divergence() tells whether the new state
+    /// is bad.
+    void step();
 
     double time() const { return time_; }
     double dt() const { return dt_; }
@@ -65,15 +63,12 @@ class Simulation {
     /// The run's state as named arrays (DESIGN.md §9): everything the next step reads — the
     /// spheres' motion, the last forces (the next drift's half kick uses them), each term's
     /// histories, list and bond flags, the step count, the energy balance's accumulators and
-    /// the divergence check's references. Only where the state is complete: after a step called
-    /// without then_step (or before the first). Throws std::logic_error otherwise.
+    /// the divergence check's references. Throws std::logic_error after a divergence.
     StateArchive export_state() const;
     /// Replaces the state with one exported by a Simulation built from the same scene, with the
     /// same dt and terms; the next step() then gives the bits it would have given there. Throws
     /// StateError naming the array that is missing or does not fit.
     void import_state(const StateArchive& in);
-    /// Whether export_state may be called now.
-    bool state_complete() const { return !drifted_ && !divergence_; }
 
     /// Every active term's stability limits for the current state.
     std::vector<TimeStepLimit> time_step_limits() const;
@@ -83,17 +78,18 @@ class Simulation {
     struct Profile {
         std::vector<double> term_seconds;  ///< per term, in the order of terms()
         double integration_seconds = 0.0;  ///< kicks and drift (the drift zeroes the forces)
-        /// Per thread of the force team: seconds spent waiting for the others at its barriers
-        /// (the team's imbalance; empty until a team of more than one thread has run).
+        /// Per thread: seconds spent waiting for the others at the ends of parallel loops (the
+        /// threads' imbalance; empty until a loop has run on more than one thread).
         std::vector<double> thread_wait_seconds;
-        /// How many times balance has moved the team's cut (thread_spheres).
+        /// How many times the split between the threads has moved (thread_spheres).
         std::size_t cut_moves = 0;
     };
     void enable_profile() {
         profiling_ = true;
         profile_.term_seconds.assign(terms_.size(), 0.0);
+        waits_at_enable_ = fiberdem::thread_wait_seconds();
     }
-    const Profile& profile() const { return profile_; }
+    Profile profile() const;
     /// From the next step on, the team size follows the faster of thread_count() threads and
     /// one, measured as the run goes (TeamSizeChoice; the same bits on either). The thread
     /// count is set back when the Simulation ends.
@@ -101,40 +97,27 @@ class Simulation {
     /// The choice, if choose_team_size was called.
     const std::optional<TeamSizeChoice>& team_size_choice() const { return team_choice_; }
 
-    /// The team's division of the spheres as it runs now: thread t takes spheres
-    /// [first[t], first[t + 1]); empty until a team of more than one thread has run a step.
+    /// The split of the spheres between the threads as it stands for the most threads a step
+    /// has run on: thread t takes spheres [first[t], first[t + 1]); empty on one thread.
     std::vector<std::size_t> thread_spheres() const;
 
   private:
-    TermEnergy evaluate_forces(double dt);
-    /// The forces and the second kick in one thread team (when every term is a TeamForceTerm).
-    /// drift_next: then also the next step's kick_drift, block by block after the kick.
-    TermEnergy evaluate_forces_and_kick(VelocityVerlet::Motion& motion, bool drift_next);
-    /// The drift watchers' before_drift; returns what the drift calls on each block after it
-    /// (their after_drift).
-    std::function<void(std::size_t, std::size_t, double)> start_drift_watch();
+    TermEnergy evaluate_forces(const StepContext& ctx);
+    /// The energy balance of the new state.
+    void book(const TermEnergy& e, const VelocityVerlet::Motion& motion);
     void check();
-    /// Every balance_interval steps of a team: moves the team's cut (set_team_cut) by the
-    /// threads' work since the last time.
-    void balance(std::size_t n, std::size_t team);
+    /// Every balance_interval steps: moves the split between the threads by their work
+    /// (balance_threads); and the team size by the step's time (choose_team_size).
+    void adapt_threads(double step_seconds);
 
-    /// Per thread of the team: seconds of work in its teams since the last balance, and seconds
-    /// waited at barriers in all (its own cache line: every thread adds to its own each step).
-    struct alignas(64) ThreadWork {
-        double busy = 0.0;
-        double waited = 0.0;
-    };
     static constexpr std::size_t balance_interval = 100;
-    std::vector<ThreadWork> work_;
-    std::vector<std::size_t> cut_;  // the team's cut: first block of each thread, and blocks
     std::size_t steps_since_balance_ = 0;
+    std::size_t most_ranges_ = 1;  // the most ranges a step has run on
+    std::vector<double> waits_at_enable_;
 
     Particles& p_;
     std::vector<std::unique_ptr<ForceTerm>> terms_;
-    std::vector<TeamForceTerm*> team_terms_;  // all of terms_, or empty
-    std::vector<std::uint8_t> held_;          // per block: kicked after the barrier
-    std::vector<ForceTerm*> drift_watchers_;  // the terms of terms_ that watch the drift
-    bool drifted_ = false;  // the next step's kick_drift has run (step with then_step)
+    std::vector<double> moved_;  // per block: the last drift's largest move (StepContext)
     double dt_;
     double energy_floor_;
     ForceTorque ft_;

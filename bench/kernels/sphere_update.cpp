@@ -31,11 +31,11 @@ double ns_per_sphere_step(std::size_t n, int repetitions) {
     ft.reset(n);
     VelocityVerlet vv;
     const std::size_t steps = std::max<std::size_t>(200, 4'000'000 / n);
-    std::vector<double> ns;
+    std::vector<double> ns, moved;
     for (int r = 0; r < repetitions; ++r) {
         const auto t0 = std::chrono::steady_clock::now();
         for (std::size_t s = 0; s < steps; ++s) {
-            vv.kick_drift(p, ft, 1e-6, [](std::size_t, std::size_t, double) {});
+            vv.kick_drift(p, ft, 1e-6, moved);
             // A constant force and torque, as a force term would leave them.
             for (std::size_t i = 0; i < n; ++i) {
                 ft.force[i] = Vec3(1e-6, 2e-6, -3e-6);

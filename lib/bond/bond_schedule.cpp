@@ -6,14 +6,14 @@
 
 namespace fiberdem {
 
-BondSchedule BondSchedule::of(const Bonds& bonds, std::size_t spheres, std::size_t team) {
+BondSchedule BondSchedule::of(const Bonds& bonds, std::size_t spheres, std::size_t ranges) {
     BondSchedule s;
     s.spheres = spheres;
-    s.team = std::max<std::size_t>(team, 1);
-    s.cut_version = team_cut().version;
-    s.runs.resize(s.team);
-    std::vector<std::size_t> range_end(s.team);
-    for (std::size_t t = 0; t < s.team; ++t) range_end[t] = team_range(spheres, t, s.team).second;
+    s.ranges = std::max<std::size_t>(ranges, 1);
+    s.split_version = fiberdem::split_version();
+    s.runs.resize(s.ranges);
+    std::vector<std::size_t> range_end(s.ranges);
+    for (std::size_t t = 0; t < s.ranges; ++t) range_end[t] = range_of(spheres, t, s.ranges).end;
     const auto owner = [&](std::int32_t sphere) {
         return static_cast<std::size_t>(
             std::upper_bound(range_end.begin(), range_end.end(), static_cast<std::size_t>(sphere)) -
@@ -37,22 +37,8 @@ BondSchedule BondSchedule::of(const Bonds& bonds, std::size_t spheres, std::size
     return s;
 }
 
-std::vector<std::uint8_t> BondSchedule::read_by_others(const Bonds& bonds) const {
-    std::vector<std::uint8_t> held(block_count(spheres), 0);
-    for (std::size_t t = 0; t < runs.size(); ++t) {
-        const auto [first, last] = team_range(spheres, t, team);
-        const auto mark = [&](std::int32_t sphere) {
-            const auto k = static_cast<std::size_t>(sphere);
-            if (k < first || k >= last) held[k / parallel_block] = 1;
-        };
-        for (const auto& [g_begin, g_end] : runs[t])
-            for (std::size_t b = g_begin * group;
-                 b < std::min<std::size_t>(g_end * group, bonds.size()); ++b) {
-                mark(bonds.i[b]);
-                mark(bonds.j[b]);
-            }
-    }
-    return held;
+bool BondSchedule::fits(std::size_t n, std::size_t count) const {
+    return spheres == n && ranges == count && split_version == fiberdem::split_version();
 }
 
 }  // namespace fiberdem

@@ -19,7 +19,7 @@ namespace {
                     p.orientation[i], p.orientation[j]};
 }
 
-/// The spheres [first, first + count) of one thread: the only ones whose forces it adds.
+/// The spheres [first, first + count) of one range: the only ones whose forces it adds.
 struct OwnSpheres {
     std::uint32_t first = 0, count = 0;
     bool holds(std::int32_t sphere) const {
@@ -27,20 +27,20 @@ struct OwnSpheres {
     }
 };
 
-/// One bond's result, as far as it concerns the thread's own spheres: their forces and
+/// One bond's result, as far as it concerns the range's own spheres: their forces and
 /// torques; the energy and a break when the lower sphere is its own (the bond's owner).
 class BondSink {
   public:
     BondSink(const Particles& p, const Bonds& bonds, bool bending, ForceTorque& ft, OwnSpheres own,
-             BondPartials& out, std::size_t thread)
+             BondPartials& out, std::size_t range)
         : p_(p),
           bonds_(bonds),
           bending_(bending),
           ft_(ft),
           own_(own),
           out_(out),
-          broken_(out.broken[thread]),
-          scalar_out_(out.scalar[thread]) {}
+          broken_(out.broken[range]),
+          scalar_out_(out.scalar[range]) {}
     BondSink(const BondSink&) = delete;
     ~BondSink() {
         store();
@@ -65,7 +65,7 @@ class BondSink {
         sum.dissipation += dissipation;
     }
     void count_scalar() { ++scalar_; }
-    /// A bond that breaks (s > s_max): marked after the team, and the energy it held booked as
+    /// A bond that breaks (s > s_max): marked after the loop, and the energy it held booked as
     /// released (rare: the scalar kernel, whatever the lanes). Verlet's half kicks applied its
     /// force up to the middle of the step that ends here: it held the mean of its energy in this
     /// state and in the last one (x - v dt, turned back by omega dt), to O(dt^2).
@@ -125,7 +125,7 @@ class BondSink {
 /// bond is broken is dropped; only the last bonds.size() % L::width bonds take the scalar kernel.
 /// Which, depends on the bond's index only, so that every thread that evaluates a bond gets the
 /// same bits. The results go bond by bond, in bond order, to the sink. Bonds are only read: one
-/// that breaks is reported to the sink and marked after the team (BondPartials::apply_breaks).
+/// that breaks is reported to the sink and marked after the loop (BondPartials::apply_breaks).
 template <bool Bending, bool Damping, class L>
 [[gnu::always_inline]] inline void bond_groups_of(const Particles& p, const Bonds& bonds,
                                                   std::size_t g_begin, std::size_t g_end,
@@ -175,7 +175,7 @@ void bond_groups(const Particles& p, const Bonds& bonds, std::size_t g_begin, st
 }
 
 template <bool Bending, bool Damping>
-class CohesionFiberBondTerm final : public TeamForceTerm {
+class CohesionFiberBondTerm final : public ForceTerm, public TermState {
   public:
     explicit CohesionFiberBondTerm(Bonds& bonds) : bonds_(bonds) {}
 
@@ -189,26 +189,16 @@ class CohesionFiberBondTerm final : public TeamForceTerm {
         return s.str();
     }
 
-    void prepare(const Particles& p, const StepContext& ctx) override {
-        const std::size_t team = team_size_for(p.size());
-        if (schedule_.spheres != p.size() || schedule_.team != team ||
-            schedule_.cut_version != team_cut().version) {
-            schedule_ = BondSchedule::of(bonds_, p.size(), team);
-            held_ = {schedule_.read_by_others(bonds_), team, schedule_.cut_version};
-        }
-        partials_.prepare(p.size(), team);
+    /// The schedule is made once per split and kept: the bonds never change their spheres.
+    TermEnergy compute(const Particles& p, ForceTorque& ft, const StepContext& ctx) override {
+        const std::size_t ranges = range_count(p.size());
+        if (!schedule_.fits(p.size(), ranges))
+            schedule_ = BondSchedule::of(bonds_, p.size(), ranges);
+        partials_.prepare(p.size(), ranges);
         partials_.dt = ctx.dt;
-    }
-    /// The blocks of the spheres that a thread's bond groups read in another thread's range:
-    /// for fibers in sphere order, the blocks on either side of each range boundary.
-    void hold_blocks(std::size_t team, std::vector<std::uint8_t>& held) const override {
-        held_.mark(team, held);
-    }
-    void compute_team(const Particles& p, ForceTorque& ft, const StepContext&,
-                      const Team& team) override {
-        accumulate_bond_forces_team<Bending, Damping>(p, bonds_, schedule_, partials_, ft, team);
-    }
-    TermEnergy finish() override {
+        parallel_ranges(p.size(), [&](const Range& r) {
+            accumulate_bond_forces_range<Bending, Damping>(p, bonds_, schedule_, partials_, ft, r);
+        });
         partials_.apply_breaks(bonds_);
         return partials_.energy.total();
     }
@@ -218,6 +208,7 @@ class CohesionFiberBondTerm final : public TeamForceTerm {
     }
 
     // The intact flags and the count of breaks; the rest states never change in a run.
+    TermState* state() override { return this; }
     void export_state(StateArchive& out, const std::string& prefix) const override {
         out.put(prefix + "intact", bonds_.intact);
         out.put_value<std::uint64_t>(prefix + "broken", bonds_.broken);
@@ -233,15 +224,14 @@ class CohesionFiberBondTerm final : public TeamForceTerm {
   private:
     Bonds& bonds_;
     BondSchedule schedule_;
-    HeldBlocks held_;  // schedule_.read_by_others
     BondPartials partials_;
 };
 
 }  // namespace
 
-void BondPartials::prepare(std::size_t spheres, std::size_t team) {
+void BondPartials::prepare(std::size_t spheres, std::size_t ranges) {
     energy.reset(spheres);
-    broken.resize(std::max<std::size_t>(team, 1));
+    broken.resize(std::max<std::size_t>(ranges, 1));
     for (auto& b : broken) b.clear();
     scalar.assign(broken.size(), 0);
 }
@@ -258,32 +248,25 @@ void BondPartials::apply_breaks(Bonds& bonds) {
 }
 
 template <bool Bending, bool Damping>
-void accumulate_bond_forces_team(const Particles& p, const Bonds& bonds,
-                                 const BondSchedule& schedule, BondPartials& out, ForceTorque& ft,
-                                 const Team& team) {
-    const auto [first, last] = team.range(p.size());
-    // A team the schedule was not made for (another size, or the cut moved since): this thread's
-    // runs of its own.
-    const bool fits = schedule.team == team.size && schedule.spheres == p.size() &&
-                      schedule.cut_version == team_cut().version;
-    const BondSchedule own = fits ? BondSchedule{} : BondSchedule::of(bonds, p.size(), team.size);
-    const auto& runs = (fits ? schedule : own).runs[team.index];
-    BondSink sink(
-        p, bonds, Bending, ft,
-        OwnSpheres{static_cast<std::uint32_t>(first), static_cast<std::uint32_t>(last - first)},
-        out, team.index);
-    for (const auto& [g_begin, g_end] : runs)
+void accumulate_bond_forces_range(const Particles& p, const Bonds& bonds,
+                                  const BondSchedule& schedule, BondPartials& out, ForceTorque& ft,
+                                  const Range& range) {
+    BondSink sink(p, bonds, Bending, ft,
+                  OwnSpheres{static_cast<std::uint32_t>(range.begin),
+                             static_cast<std::uint32_t>(range.end - range.begin)},
+                  out, range.index);
+    for (const auto& [g_begin, g_end] : schedule.runs[range.index])
         bond_groups<Bending, Damping>(p, bonds, g_begin, g_end, sink);
 }
 
 template <bool Bending, bool Damping>
 TermEnergy accumulate_bond_forces(const Particles& p, Bonds& bonds, ForceTorque& ft) {
-    const std::size_t team = team_size_for(p.size());
-    const BondSchedule schedule = BondSchedule::of(bonds, p.size(), team);
+    const std::size_t ranges = range_count(p.size());
+    const BondSchedule schedule = BondSchedule::of(bonds, p.size(), ranges);
     BondPartials out;
-    out.prepare(p.size(), team);
-    run_team(p.size(), [&](const Team& t) {
-        accumulate_bond_forces_team<Bending, Damping>(p, bonds, schedule, out, ft, t);
+    out.prepare(p.size(), ranges);
+    parallel_ranges(p.size(), [&](const Range& r) {
+        accumulate_bond_forces_range<Bending, Damping>(p, bonds, schedule, out, ft, r);
     });
     out.apply_breaks(bonds);
     return out.energy.total();

@@ -7,39 +7,39 @@
 
 #include "lib/bond/bond_schedule.hpp"
 #include "lib/force/force_term.hpp"
+#include "lib/parallel.hpp"
 #include "lib/state/bonds.hpp"
 
 namespace fiberdem {
 
-/// What the threads of a team leave for after it: the bond energy per block of
+/// What the ranges of the bond loop leave for after it: the bond energy per block of
 /// parallel_block spheres (a bond counts in the block of its lower sphere), added in block
-/// order, and per thread the bonds that broke (s > s_max), marked only after the team, so that
-/// every thread reads the same intact flags during it, and its count of scalar evaluations.
+/// order, and per range the bonds that broke (s > s_max), marked only after the loop, so that
+/// every range reads the same intact flags during it, and its count of scalar evaluations.
 struct BondPartials {
     BlockSums<TermEnergy> energy;  ///< total(): the energy, in block order
     std::vector<std::vector<std::uint32_t>> broken;
-    std::vector<std::uint64_t> scalar;  ///< per thread: bonds evaluated outside the lanes
+    std::vector<std::uint64_t> scalar;  ///< per range: bonds evaluated outside the lanes
     double dt = 0.0;  ///< the step that led to this state [s], for the energy of a break
 
-    /// Before the team: zeroes the sums for `spheres` spheres and a team of `team`.
-    void prepare(std::size_t spheres, std::size_t team);
-    /// After the team: marks the bonds that broke in it and adds the scalar evaluations to
+    /// Before the loop: zeroes the sums for `spheres` spheres and `ranges` ranges.
+    void prepare(std::size_t spheres, std::size_t ranges);
+    /// After the loop: marks the bonds that broke in it and adds the scalar evaluations to
     /// Bonds::scalar_evaluations.
     void apply_breaks(Bonds& bonds);
 };
 
-/// One thread of a team (every thread of it calls this; TeamForceTerm): the bonds that
-/// touch its spheres (schedule, made for this team size and sphere count), with only its own
-/// spheres' forces added into ft. Reads the bonds only. Cost per bond: one evaluate (about
-/// 250 flops with bending and damping), 2 gathers, 2 scatters; twice for the few bonds across
-/// two threads' ranges.
+/// One range of spheres: the bonds that touch its spheres (schedule, made for this split),
+/// with only its own spheres' forces added into ft. Reads the bonds only. Cost per bond: one
+/// evaluate (about 250 flops with bending and damping), 2 gathers, 2 scatters; twice for the
+/// few bonds across two ranges.
 template <bool Bending, bool Damping>
-void accumulate_bond_forces_team(const Particles& p, const Bonds& bonds,
-                                 const BondSchedule& schedule, BondPartials& out, ForceTorque& ft,
-                                 const Team& team);
+void accumulate_bond_forces_range(const Particles& p, const Bonds& bonds,
+                                  const BondSchedule& schedule, BondPartials& out, ForceTorque& ft,
+                                  const Range& range);
 
 /// Adds every intact bond's forces into ft and marks the bonds that break as broken, on the
-/// threads of lib/parallel.hpp (tests, one-off evaluations). Returns the energy.
+/// threads of lib/parallel.hpp (the term's compute, tests). Returns the energy.
 template <bool Bending, bool Damping>
 TermEnergy accumulate_bond_forces(const Particles& p, Bonds& bonds, ForceTorque& ft);
 

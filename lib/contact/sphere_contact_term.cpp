@@ -151,12 +151,12 @@ template <class L>
 /// descending, partners descending within a row). The pairs found touching are evaluated
 /// L::width at a time (touching_in_lanes), then added in that order: i's force and torque go
 /// into ft once its row is done; j's go straight into ft when j < own_end (j belongs to this
-/// thread), else onto `deferred` (in the order made: descending i).
+/// range), else onto `deferred` (in the order made: descending i).
 ///
-/// Sphere j thus receives, after the bonds and gravity: its own row's sum, then one term per
-/// pair (i < j, j) in descending i, whatever the split into threads (compute() adds the
-/// deferred terms after the direct ones, in descending i too): the same additions in the same
-/// order, so that every thread count gives the same bits. Every pair takes the same lanes'
+/// Sphere j thus receives, after the earlier terms: its own row's sum, then one term per pair
+/// (i < j, j) in descending i, whatever the split into ranges (compute() adds the deferred
+/// terms after the direct ones, in descending i too): the same additions in the same order, so
+/// that every thread count gives the same bits. Every pair takes the same lanes'
 /// arithmetic, whichever lane it falls in. The energy is summed in the loop's order.
 template <class L>
 [[gnu::always_inline]] inline SphereContactTerm::Partial contact_rows_of(
@@ -253,108 +253,75 @@ bool SphereContactTerm::bonds_changed() const {
     return bonds_ != nullptr && bonds_->broken != broken_at_build_;
 }
 
-void SphereContactTerm::before_drift(const Particles& p) {
-    drift_watched_ = list_.fits(p);
-    moved_far_.assign(drift_watched_ ? block_count(p.size()) : 0, 0);
-}
-
-void SphereContactTerm::after_drift(const Particles& p, std::size_t begin, std::size_t end,
-                                    double moved) {
-    if (!drift_watched_) return;
-    // A bound on the block's largest distance from the build: the last one measured plus every
-    // drift's largest step since (and their rounding). The pass over the block that measures
-    // it (a distance per sphere, 2 ns each at 50,000 spheres, where the positions at the build
-    // come from memory) runs only once the bound reaches the allowance: it decides as before,
-    // at the same steps.
-    const std::size_t b = begin / parallel_block;
-    double& reach = reach_[b];
-    reach += (1.0 + 1e-9) * moved + list_.position_rounding();
-    if (reach < (1.0 - 1e-9) * allowed_) {
-        moved_far_[b] = 0;
-        return;
-    }
-    const double far2 = list_.farthest2(p, begin, end);
-    moved_far_[b] = far2 > list_.allowed2() ? 1 : 0;
-    reach = (1.0 + 1e-9) * std::sqrt(far2);
-}
-
-void SphereContactTerm::prepare(const Particles& p, const StepContext&) {
-    // After a watched drift the blocks' flags say it; otherwise (the first step, a direct
-    // compute) one pass over the spheres.
-    const bool stale = drift_watched_
-                           ? std::find(moved_far_.begin(), moved_far_.end(), 1) != moved_far_.end()
-                           : list_.stale(p);
-    // Spheres moved without a watched drift have left the bounds behind: measure them again.
-    if (!drift_watched_)
+bool SphereContactTerm::list_stale(const Particles& p, const StepContext& ctx) {
+    const std::size_t blocks = block_count(p.size());
+    if (ctx.moved == nullptr || ctx.moved->size() != blocks || !list_.fits(p) ||
+        reach_.size() != blocks) {
+        // Spheres moved without a known drift have left the bounds behind: measure them again.
         std::fill(reach_.begin(), reach_.end(), std::numeric_limits<double>::infinity());
-    drift_watched_ = false;
-    if (bonds_changed() || stale) timed_rebuild(p);
-    // Every block is written by the thread whose range holds it (ranges are whole blocks).
-    partial_.resize((p.size() + rows_per_block - 1) / rows_per_block);
-    deferred_.resize(static_cast<std::size_t>(std::max(1, thread_count())));
-    const std::size_t team = team_size_for(p.size());
-    if (!held_.current(team) || held_build_ != list_.builds()) {
-        held_ = {partners_of_earlier_ranges(p.size(), team), team, team_cut().version};
-        held_build_ = list_.builds();
+        return list_.stale(p);
     }
-}
-
-std::vector<std::uint8_t> SphereContactTerm::partners_of_earlier_ranges(std::size_t n,
-                                                                        std::size_t team) const {
-    // Partners j > i: a thread's rows reach only into later ranges.
-    std::vector<std::uint8_t> held(block_count(n), 0);
-    const std::vector<std::int32_t>& row_start = list_.row_start();
-    const std::vector<std::int32_t>& partner = list_.partner();
-    if (row_start.size() != n + 1) return std::vector<std::uint8_t>(block_count(n), 1);
-    for (std::size_t t = 0; t + 1 < team; ++t) {
-        const auto [first, last] = team_range(n, t, team);
-        for (auto k = static_cast<std::size_t>(row_start[first]);
-             k < static_cast<std::size_t>(row_start[last]); ++k) {
-            const auto j = static_cast<std::size_t>(partner[k]);
-            if (j >= last) held[j / parallel_block] = 1;
+    // A bound on each block's largest distance from the build: the last one measured plus every
+    // drift's largest step since (and their rounding). The pass that measures it (a distance per
+    // sphere, where the positions at the build come from memory) runs only on the blocks whose
+    // bound reaches the allowance: it decides as a pass over every sphere would, at the same
+    // steps.
+    bool measure = false;
+    measure_.assign(blocks, 0);
+    for (std::size_t b = 0; b < blocks; ++b) {
+        double& reach = reach_[b];
+        reach += (1.0 + 1e-9) * (*ctx.moved)[b] + list_.position_rounding();
+        if (reach >= (1.0 - 1e-9) * allowed_) {
+            measure_[b] = 1;
+            measure = true;
         }
     }
-    return held;
+    if (!measure) return false;
+    parallel_blocks(p.size(), [&](std::size_t begin, std::size_t end) {
+        const std::size_t b = begin / parallel_block;
+        if (!measure_[b]) return;
+        const double far2 = list_.farthest2(p, begin, end);
+        measure_[b] = far2 > list_.allowed2() ? 2 : 0;
+        reach_[b] = (1.0 + 1e-9) * std::sqrt(far2);
+    });
+    return std::find(measure_.begin(), measure_.end(), 2) != measure_.end();
 }
 
-void SphereContactTerm::hold_blocks(std::size_t team, std::vector<std::uint8_t>& held) const {
-    held_.mark(team, held);
-}
-
-void SphereContactTerm::compute_team(const Particles& p, ForceTorque& ft, const StepContext& ctx,
-                                     const Team& team) {
+TermEnergy SphereContactTerm::compute(const Particles& p, ForceTorque& ft, const StepContext& ctx) {
+    // Both tests run: the bounds must follow every drift.
+    const bool stale = list_stale(p, ctx);
+    if (bonds_changed() || stale) timed_rebuild(p);
     const std::size_t n = p.size();
+    partial_.resize((n + rows_per_block - 1) / rows_per_block);
+    deferred_.resize(range_count(n));
     const ContactRows rows{list_.row_start().data(), row_of_.data(), list_.partner().data(),
                            &pairs_, history_.data()};
-    // Thread t takes the rows of its own range of spheres (team_range, the split of every
-    // loop in lib/parallel.hpp), so that its spheres stay in its core's cache. Pairs reaching into
-    // a later range leave the partner's force for its owner, who adds it after the barrier.
-    // Rows in blocks, last block first; the blocks' partial sums are added in block order.
-    const auto [first, last] = team.range(n);
-    std::vector<Deferred>& out = deferred_[team.index];
-    out.clear();
-    for (std::size_t b = (last + rows_per_block - 1) / rows_per_block;
-         b-- > first / rows_per_block;) {
-        const std::size_t begin = b * rows_per_block;
-        partial_[b] = contact_rows(p, ft, rows, ctx.dt, begin,
-                                   std::min(last, begin + rows_per_block), last, out);
-    }
-}
-
-void SphereContactTerm::after_barrier(const Particles& p, ForceTorque& ft, const StepContext&,
-                                      const Team& team) {
-    const auto [first, last] = team.range(p.size());
-    // The terms left for this range, in descending i: the latest range first.
-    for (std::size_t u = team.index; u-- > 0;)
-        for (const Deferred& d : deferred_[u]) {
-            const auto j = static_cast<std::size_t>(d.sphere);
-            if (j < first || j >= last) continue;
-            ft.force[j] += d.force;
-            ft.torque[j] += d.torque;
+    // Each range takes the rows of its own spheres, in blocks, last block first; pairs reaching
+    // into a later range leave the partner's force for that range. Ranges are whole blocks of
+    // parallel_block spheres, so that no block of rows straddles two. The blocks' partial sums
+    // are added in block order.
+    static_assert(parallel_block % rows_per_block == 0);
+    parallel_ranges(n, [&](const Range& r) {
+        std::vector<Deferred>& out = deferred_[r.index];
+        out.clear();
+        for (std::size_t b = (r.end + rows_per_block - 1) / rows_per_block;
+             b-- > r.begin / rows_per_block;) {
+            const std::size_t begin = b * rows_per_block;
+            partial_[b] = contact_rows(p, ft, rows, ctx.dt, begin,
+                                       std::min(r.end, begin + rows_per_block), r.end, out);
         }
-}
-
-TermEnergy SphereContactTerm::finish() {
+    });
+    if (deferred_.size() > 1)
+        parallel_ranges(n, [&](const Range& r) {
+            // What earlier ranges left for this one, in descending i: the latest range first.
+            for (std::size_t u = r.index; u-- > 0;)
+                for (const Deferred& d : deferred_[u]) {
+                    const auto j = static_cast<std::size_t>(d.sphere);
+                    if (j < r.begin || j >= r.end) continue;
+                    ft.force[j] += d.force;
+                    ft.torque[j] += d.torque;
+                }
+        });
     SphereContactTerm::Partial sum;
     for (const SphereContactTerm::Partial& x : partial_) sum += x;
     contacts_ = sum.contacts;
@@ -373,7 +340,7 @@ void SphereContactTerm::import_state(const StateArchive& in, const std::string& 
     history_ = in.get<Vec3>(prefix + "history", list_.pair_count());
     old_history_ = std::vector<Vec3>();
     broken_at_build_ = in.get_value<std::uint64_t>(prefix + "broken_at_build");
-    // What rebuild() derives from the list; the bounds and held blocks are measured anew.
+    // What rebuild() derives from the list; the bounds are measured anew.
     const std::vector<std::int32_t>& row_start = list_.row_start();
     row_of_.assign(list_.pair_count(), 0);
     for (std::size_t i = 0; i + 1 < row_start.size(); ++i)
@@ -381,10 +348,6 @@ void SphereContactTerm::import_state(const StateArchive& in, const std::string& 
                   static_cast<std::int32_t>(i));
     reach_.assign(block_count(row_start.size() - 1), std::numeric_limits<double>::infinity());
     allowed_ = std::sqrt(list_.allowed2());
-    drift_watched_ = false;
-    moved_far_.clear();
-    held_ = HeldBlocks{};
-    held_build_ = 0;
 }
 
 std::vector<TimeStepLimit> SphereContactTerm::time_step_limits(const Particles& p) const {

@@ -42,9 +42,8 @@ FIBERDEM_HOT_LOOP TermEnergy gravity_block(const Particles& p, ForceTorque& ft, 
 
 }  // namespace
 
-void GravityTerm::compute_team(const Particles& p, ForceTorque& ft, const StepContext&,
-                               const Team& team) {
-    sums_.compute(p.size(), team, [&](std::size_t begin, std::size_t end) {
+TermEnergy GravityTerm::compute(const Particles& p, ForceTorque& ft, const StepContext&) {
+    return parallel_reduce<TermEnergy>(p.size(), [&](std::size_t begin, std::size_t end) {
         return gravity_block(p, ft, g_, begin, end);
     });
 }

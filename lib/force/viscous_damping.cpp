@@ -12,9 +12,8 @@ std::string ViscousDampingTerm::describe() const {
     return s.str();
 }
 
-void ViscousDampingTerm::compute_team(const Particles& p, ForceTorque& ft, const StepContext&,
-                                      const Team& team) {
-    sums_.compute(p.size(), team, [&](std::size_t begin, std::size_t end) {
+TermEnergy ViscousDampingTerm::compute(const Particles& p, ForceTorque& ft, const StepContext&) {
+    return parallel_reduce<TermEnergy>(p.size(), [&](std::size_t begin, std::size_t end) {
         TermEnergy e;
         for (std::size_t i = begin; i < end; ++i) {
             ft.force[i] -= c_ * p.mass[i] * p.velocity[i];

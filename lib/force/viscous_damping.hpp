@@ -7,23 +7,18 @@
 
 namespace fiberdem {
 
-class ViscousDampingTerm final : public TeamForceTerm {
+class ViscousDampingTerm final : public ForceTerm {
   public:
     explicit ViscousDampingTerm(double c) : c_(c) {}  ///< c [1/s]
     std::string name() const override { return "viscous damping"; }
     std::string describe() const override;
-    void prepare(const Particles& p, const StepContext&) override { sums_.prepare(p.size()); }
-    void compute_team(const Particles& p, ForceTorque& ft, const StepContext& ctx,
-                      const Team& team) override;
-    Reads reads() const override { return Reads::own_spheres; }
-    TermEnergy finish() override { return sums_.total(); }
+    TermEnergy compute(const Particles& p, ForceTorque& ft, const StepContext& ctx) override;
     /// A pure drag under the integrator (dashpots see the predicted velocity) is stable for
     /// dt < 1/c.
     std::vector<TimeStepLimit> time_step_limits(const Particles&) const override;
 
   private:
     double c_;
-    BlockSums<TermEnergy> sums_;
 };
 
 }  // namespace fiberdem

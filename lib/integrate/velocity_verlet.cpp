@@ -29,12 +29,10 @@ struct UpdateRange {
 };
 
 /// Spheres [begin, end): with Kick, this step's second half kick (the new forces), its kinetic
-/// energy and momentum; with Drift, then the next step's half kick and drift with the exact
-/// rotation, the forces zeroed for the next evaluation. Both in one loop (Simulation::step's
-/// team) need one pass over the spheres for the two: the same arithmetic, 11 % less time at
-/// 50,000 spheres, whose arrays come from memory (docs/performance.md).
-/// FT: ForceTorque, or const ForceTorque for the kick alone (which leaves the forces for the
-/// output).
+/// energy and momentum; with Drift, the next step's half kick and drift with the exact
+/// rotation, the forces zeroed for the next evaluation. One function for the two keeps their
+/// arithmetic in one place. FT: ForceTorque, or const ForceTorque for the kick (which leaves
+/// the forces for the output).
 template <bool Kick, bool Drift, class FT>
 FIBERDEM_HOT_LOOP UpdateRange update_range(Particles& p, FT& ft, double dt, const double* inv_mass,
                                            const double* inv_inertia, Vec3* v_half,
@@ -104,55 +102,26 @@ FIBERDEM_HOT_LOOP UpdateRange update_range(Particles& p, FT& ft, double dt, cons
 
 }  // namespace
 
-void VelocityVerlet::prepare_drift(const Particles& p) {
+void VelocityVerlet::kick_drift(Particles& p, ForceTorque& ft, double dt,
+                                std::vector<double>& moved) {
     cache_inverse_masses(p);
     v_half_.resize(p.size());
     omega_half_.resize(p.size());
-}
-
-void VelocityVerlet::kick_drift(
-    Particles& p, ForceTorque& ft, double dt,
-    const std::function<void(std::size_t, std::size_t, double)>& after_block) {
-    prepare_drift(p);
+    moved.resize(block_count(p.size()));
     parallel_blocks(p.size(), [&](std::size_t begin, std::size_t end) {
         const UpdateRange r =
             update_range<false, true>(p, ft, dt, inv_mass_.data(), inv_inertia_.data(),
                                       v_half_.data(), omega_half_.data(), begin, end);
-        after_block(begin, end, std::sqrt(r.step2));
+        moved[begin / parallel_block] = std::sqrt(r.step2);
     });
 }
 
 VelocityVerlet::Motion VelocityVerlet::kick(Particles& p, const ForceTorque& ft, double dt) {
-    prepare_kick(p);
-    run_team(p.size(), [&](const Team& team) { kick_team(p, ft, dt, team); });
-    return kick_total();
-}
-
-void VelocityVerlet::kick_team(Particles& p, const ForceTorque& ft, double dt, const Team& team,
-                               BlockFilter filter) {
-    motion_.compute(
-        p.size(), team,
-        [&](std::size_t begin, std::size_t end) {
-            return update_range<true, false>(p, ft, dt, inv_mass_.data(), inv_inertia_.data(),
-                                             v_half_.data(), omega_half_.data(), begin, end)
-                .motion;
-        },
-        filter);
-}
-
-void VelocityVerlet::kick_then_drift_team(
-    Particles& p, ForceTorque& ft, double dt, const Team& team,
-    const std::function<void(std::size_t, std::size_t, double)>& after_block, BlockFilter filter) {
-    motion_.compute(
-        p.size(), team,
-        [&](std::size_t begin, std::size_t end) {
-            const UpdateRange r =
-                update_range<true, true>(p, ft, dt, inv_mass_.data(), inv_inertia_.data(),
-                                         v_half_.data(), omega_half_.data(), begin, end);
-            after_block(begin, end, std::sqrt(r.step2));
-            return r.motion;
-        },
-        filter);
+    return parallel_reduce<Motion>(p.size(), [&](std::size_t begin, std::size_t end) {
+        return update_range<true, false>(p, ft, dt, inv_mass_.data(), inv_inertia_.data(),
+                                         v_half_.data(), omega_half_.data(), begin, end)
+            .motion;
+    });
 }
 
 double kinetic_energy(const Particles& p) {

@@ -38,7 +38,7 @@ struct MeshContact {
 /// are counted once per feature and point: a face always; an edge or vertex only when every
 /// triangle sharing it has its closest point there (the sphere centre lies in the feature's
 /// Voronoi region) and only from its lowest-numbered triangle.
-class MeshWallTerm final : public ForceTerm {
+class MeshWallTerm final : public ForceTerm, public TermState {
   public:
     /// sphere_materials[k] is the contact material of material index k; v_impact [m/s] is the
     /// expected impact speed used for the time-step limits. Every triangle must have three
@@ -51,6 +51,7 @@ class MeshWallTerm final : public ForceTerm {
     TermEnergy compute(const Particles& p, ForceTorque& ft, const StepContext& ctx) override;
     std::vector<TimeStepLimit> time_step_limits(const Particles& p) const override;
     /// The contacts of each wall (sphere, feature, tangential history, normal).
+    TermState* state() override { return this; }
     void export_state(StateArchive& out, const std::string& prefix) const override;
     void import_state(const StateArchive& in, const std::string& prefix) override;
 

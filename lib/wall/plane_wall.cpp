@@ -232,20 +232,22 @@ void PlaneWallTerm::prepare(const Particles& p, const StepContext& ctx) {
     }
 }
 
-void PlaneWallTerm::compute_team(const Particles& p, ForceTorque& ft, const StepContext& ctx,
-                                 const Team& team) {
-    for (std::size_t w = 0; w < walls_.size(); ++w) {
-        auto run = [&]<bool Bounded>() {
-            sums_[w].compute(p.size(), team, [&](std::size_t begin, std::size_t end) {
-                return plane_block<Bounded>(walls_[w], now_[w], pairs_[w], p, ft, ctx, touching_[w],
-                                            block_[w][begin / parallel_block], begin, end);
-            });
-        };
-        if (walls_[w].bounded())
-            run.template operator()<true>();
-        else
-            run.template operator()<false>();
-    }
+TermEnergy PlaneWallTerm::compute(const Particles& p, ForceTorque& ft, const StepContext& ctx) {
+    prepare(p, ctx);
+    // Each block against every wall in turn: a sphere gets its walls' forces in wall order.
+    parallel_blocks(p.size(), [&](std::size_t begin, std::size_t end) {
+        const std::size_t b = begin / parallel_block;
+        for (std::size_t w = 0; w < walls_.size(); ++w) {
+            const auto& last = touching_[w];
+            auto& found = block_[w][b];
+            sums_[w][b] = walls_[w].bounded()
+                              ? plane_block<true>(walls_[w], now_[w], pairs_[w], p, ft, ctx, last,
+                                                  found, begin, end)
+                              : plane_block<false>(walls_[w], now_[w], pairs_[w], p, ft, ctx, last,
+                                                   found, begin, end);
+        }
+    });
+    return finish();
 }
 
 TermEnergy PlaneWallTerm::finish() {

@@ -9,6 +9,7 @@
 
 #include "lib/contact/hertz_mindlin.hpp"
 #include "lib/force/force_term.hpp"
+#include "lib/parallel.hpp"
 #include "lib/wall/wall_motion.hpp"
 
 namespace fiberdem {
@@ -37,7 +38,7 @@ inline PlaneWall rectangle_wall(const Vec3& centre, const Vec3& normal, const Ve
 /// or a clamp of two coordinates (rectangle), plus one Hertz–Mindlin evaluation in contact.
 /// Holds the tangential history of the spheres touching each wall (32 bytes per contact, none
 /// for the spheres away from it); it is dropped when the contact opens.
-class PlaneWallTerm final : public TeamForceTerm {
+class PlaneWallTerm final : public ForceTerm, public TermState {
   public:
     /// sphere_materials[k] is the contact material of material index k; v_impact [m/s] is the
     /// expected impact speed used for the time-step limits.
@@ -46,13 +47,10 @@ class PlaneWallTerm final : public TeamForceTerm {
 
     std::string name() const override { return "plane walls (Hertz-Mindlin)"; }
     std::string describe() const override;
-    void prepare(const Particles& p, const StepContext& ctx) override;
-    void compute_team(const Particles& p, ForceTorque& ft, const StepContext& ctx,
-                      const Team& team) override;
-    Reads reads() const override { return Reads::own_spheres; }
-    TermEnergy finish() override;
+    TermEnergy compute(const Particles& p, ForceTorque& ft, const StepContext& ctx) override;
     std::vector<TimeStepLimit> time_step_limits(const Particles& p) const override;
     /// The tangential histories of the spheres touching each wall.
+    TermState* state() override { return this; }
     void export_state(StateArchive& out, const std::string& prefix) const override;
     void import_state(const StateArchive& in, const std::string& prefix) override;
 
@@ -85,6 +83,9 @@ class PlaneWallTerm final : public TeamForceTerm {
     };
 
   private:
+    void prepare(const Particles& p, const StepContext& ctx);
+    TermEnergy finish();
+
     std::vector<PlaneWall> walls_;
     std::vector<ContactMaterial> sphere_materials_;
     std::vector<std::vector<HertzMindlinPair>> pairs_;  ///< [wall][sphere material]

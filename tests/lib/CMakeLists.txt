@@ -24,7 +24,7 @@ add_executable(lib_tests
   integrate/velocity_verlet_test.cpp
   parallel_test.cpp
   team_size_test.cpp
-  simulation_team_test.cpp
+  simulation_threads_test.cpp
   simulation_state_test.cpp
 )
 target_link_libraries(lib_tests PRIVATE fiberdem_lib fiberdem_catch_main fiberdem_warnings)

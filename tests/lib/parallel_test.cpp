@@ -1,6 +1,7 @@
-// The threads of the time loop (lib/parallel.hpp): every thread of a team runs the job once, a
-// barrier orders what the threads wrote before it against what they read after it, threads
-// that fell asleep between teams wake, and sums do not depend on the thread count.
+// The threads of the time loop (lib/parallel.hpp): a loop's ranges split the items into whole
+// blocks, each range runs once on a thread of its own, what they write is there after the loop,
+// threads that fell asleep between loops wake, the split follows the threads' work, and sums do
+// not depend on the thread count.
 
 #include "lib/parallel.hpp"
 
@@ -23,76 +24,115 @@ constexpr std::size_t many = 1 << 20;  // items enough for a full team (team_siz
 
 }  // namespace
 
-TEST_CASE("parallel: every thread of a team runs the job once, with its own index", "[parallel]") {
+TEST_CASE("parallel: the ranges of a loop split the items into whole blocks, each run once",
+          "[parallel]") {
     KeepThreadCount keep;
+    const std::size_t n = 40 * parallel_block + 17;
     for (const int threads : {1, 2, 3, 4}) {
         set_thread_count(threads);
-        std::vector<int> runs(static_cast<std::size_t>(threads), 0);
-        std::vector<std::size_t> sizes(static_cast<std::size_t>(threads), 0);
+        const auto count = static_cast<std::size_t>(threads);
+        REQUIRE(range_count(n) == count);
+        std::vector<int> runs(count, 0);
+        std::vector<Range> seen(count);
+        std::vector<std::thread::id> ids(count);
         for (int r = 0; r < 100; ++r)
-            run_team(many, [&](const Team& team) {
-                ++runs[team.index];
-                sizes[team.index] = team.size;
+            parallel_ranges(n, [&](const Range& range) {
+                ++runs[range.index];
+                seen[range.index] = range;
+                ids[range.index] = std::this_thread::get_id();
             });
-        for (int t = 0; t < threads; ++t) {
-            CHECK(runs[static_cast<std::size_t>(t)] == 100);
-            CHECK(sizes[static_cast<std::size_t>(t)] == static_cast<std::size_t>(threads));
+        for (std::size_t t = 0; t < count; ++t) {
+            CHECK(runs[t] == 100);
+            CHECK(seen[t].count == count);
+            CHECK(seen[t].begin == (t == 0 ? 0 : seen[t - 1].end));  // contiguous
+            CHECK(seen[t].begin % parallel_block == 0);              // whole blocks
+            CHECK(seen[t].end > seen[t].begin);
+            // Each range on a thread of its own.
+            for (std::size_t u = 0; u < t; ++u) CHECK(ids[u] != ids[t]);
         }
-        // Too few items for a team: the calling thread alone.
-        std::size_t size_small = 0;
-        run_team(10, [&](const Team& team) { size_small = team.size; });
-        CHECK(size_small == 1);
+        CHECK(seen[count - 1].end == n);
+        // Too few items to be worth threads: one range on the calling thread.
+        std::vector<Range> small;
+        parallel_ranges(10, [&](const Range& range) { small.push_back(range); });
+        REQUIRE(small.size() == 1);
+        CHECK((small[0].begin == 0 && small[0].end == 10 && small[0].count == 1));
     }
 }
 
-TEST_CASE("parallel: a barrier makes every thread's writes before it visible after it",
-          "[parallel]") {
+TEST_CASE("parallel: what every range writes in a loop is there after it", "[parallel]") {
     KeepThreadCount keep;
     for (const int threads : {2, 3, 4}) {
         set_thread_count(threads);
-        const auto n = static_cast<std::size_t>(threads);
-        std::vector<long> slot(n, 0);
-        std::vector<long> wrong(n, 0);
-        // Each round, every thread writes its slot, meets the others, and reads all slots: the
-        // sum is the round's whatever the timing. A second barrier keeps the next round's
-        // writes behind every thread's reads. 500 rounds in each of 5 teams.
-        for (int team_run = 0; team_run < 5; ++team_run)
-            run_team(many, [&](const Team& team) {
-                for (long round = 1; round <= 500; ++round) {
-                    slot[team.index] = round * static_cast<long>(team.index + 1);
-                    team.barrier();
-                    long sum = 0;
-                    for (const long v : slot) sum += v;
-                    if (sum != round * static_cast<long>(n * (n + 1) / 2)) ++wrong[team.index];
-                    team.barrier();
-                }
+        std::vector<long> item(many, 0);
+        long wrong = 0;
+        // Each round every range writes its items; the calling thread then reads them all.
+        for (long round = 1; round <= 200; ++round) {
+            parallel_blocks(many, [&](std::size_t begin, std::size_t end) {
+                for (std::size_t k = begin; k < end; k += 4096) item[k] = round;
             });
-        for (const long w : wrong) CHECK(w == 0);
+            for (std::size_t k = 0; k < many; k += 4096) wrong += item[k] != round;
+        }
+        CHECK(wrong == 0);
     }
 }
 
-TEST_CASE("parallel: threads asleep between teams wake for the next one", "[parallel]") {
+TEST_CASE("parallel: threads asleep between loops wake for the next one", "[parallel]") {
     KeepThreadCount keep;
     set_thread_count(2);
     std::vector<int> runs(2, 0);
     for (int r = 0; r < 5; ++r) {
-        run_team(many, [&](const Team& team) { ++runs[team.index]; });
-        // Longer than a thread spins between teams (lib/parallel.cpp): it sleeps meanwhile.
+        parallel_ranges(many, [&](const Range& range) { ++runs[range.index]; });
+        // Longer than a thread spins between loops (lib/parallel.cpp): it sleeps meanwhile.
         std::this_thread::sleep_for(std::chrono::milliseconds(3));
     }
     CHECK(runs[0] == 5);
     CHECK(runs[1] == 5);
 }
 
-TEST_CASE("parallel: a team started inside a team runs on its thread alone", "[parallel]") {
+TEST_CASE("parallel: a loop started inside a loop runs its ranges on that thread", "[parallel]") {
     KeepThreadCount keep;
     set_thread_count(2);
-    std::vector<std::size_t> inner(2, 0);
-    run_team(many, [&](const Team& outer) {
-        run_team(many, [&](const Team& team) { inner[outer.index] += team.size; });
+    std::vector<std::vector<std::thread::id>> inner(2);
+    std::vector<std::thread::id> outer_id(2);
+    parallel_ranges(many, [&](const Range& outer) {
+        outer_id[outer.index] = std::this_thread::get_id();
+        parallel_ranges(
+            many, [&](const Range&) { inner[outer.index].push_back(std::this_thread::get_id()); });
     });
-    CHECK(inner[0] == 1);
-    CHECK(inner[1] == 1);
+    for (std::size_t t = 0; t < 2; ++t) {
+        REQUIRE(inner[t].size() == 2);  // both ranges, in turn
+        for (const auto& id : inner[t]) CHECK(id == outer_id[t]);
+    }
+}
+
+TEST_CASE("parallel: the split moves towards the thread that works less", "[parallel]") {
+    KeepThreadCount keep;
+    set_thread_count(2);
+    reset_split();
+    const std::size_t n = 16 * parallel_block;
+    const std::size_t first_end = range_of(n, 0, 2).end;
+    REQUIRE(first_end == 8 * parallel_block);
+    // Range 0 works for 2 ms in each loop, range 1 not at all.
+    balance_threads(n);  // forgets what earlier tests' loops worked
+    reset_split();
+    for (int r = 0; r < 5; ++r)
+        parallel_ranges(n, [&](const Range& range) {
+            if (range.index != 0) return;
+            const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(2);
+            while (std::chrono::steady_clock::now() < until) {
+            }
+        });
+    const std::uint64_t version = split_version();
+    CHECK(balance_threads(n));
+    CHECK(split_version() != version);
+    CHECK(range_of(n, 0, 2).end == first_end - parallel_block);
+    CHECK(range_of(n, 1, 2).begin == first_end - parallel_block);
+    reset_split();
+    CHECK(range_of(n, 0, 2).end == first_end);
+    // The waits are counted: thread 1 waited for thread 0 about 10 ms.
+    const std::vector<double> waits = thread_wait_seconds();
+    REQUIRE(waits.size() >= 2);
+    CHECK(waits[1] >= 0.009);
 }
 
 TEST_CASE("parallel: a cut moves one block towards the thread with less work", "[parallel]") {

@@ -41,8 +41,7 @@ struct Run {
     MeshWallTerm* side = nullptr;
     std::unique_ptr<Simulation> sim;
 
-    /// with_mesh: the mesh wall too (then the terms run one by one); without it every term is a
-    /// TeamForceTerm and the steps between exports run the next step's drift in their team.
+    /// with_mesh: the mesh wall too.
     explicit Run(bool with_mesh) {
         const ContactMaterial m{1e7, 0.3, 0.5, 0.5};
         std::vector<std::unique_ptr<ForceTerm>> terms;
@@ -72,9 +71,9 @@ struct Run {
         sim = std::make_unique<Simulation>(pile.p, std::move(terms), dt, 0.0);
     }
 
-    /// Steps up to step `last`, the last of them complete (a point where the state is).
+    /// Steps up to step `last`.
     void run_to(std::size_t last) {
-        while (sim->steps() < last) sim->step(sim->steps() + 1 < last);
+        while (sim->steps() < last) sim->step();
         REQUIRE_FALSE(sim->divergence());
     }
 };

@@ -16,8 +16,8 @@
 
 namespace fiberdem::test {
 
-/// A term that adds no force, is not centre-of-mass neutral and is not a TeamForceTerm: with it
-/// a Simulation uses only the lab-frame energy check and evaluates the terms one by one.
+/// A term that adds no force and is not centre-of-mass neutral: with it a Simulation uses only
+/// the lab-frame energy check.
 class NoForceTerm final : public ForceTerm {
   public:
     std::string name() const override { return "nothing"; }

@@ -3,10 +3,11 @@
 that every parallel loop really runs on threads) for 600 steps, long enough for fibers to hit the
 floor and each other, gives byte-identical particle and bond series and energy balance on 1, 2
 and 3 threads. The run must have had sphere-sphere and wall contacts, or it would not test the
-contact passes. With --profile, run.json reports each thread's wait at the team's barriers: one
-entry per thread, each between 0 and the loop time (and none on one thread); and the team's cut:
-from sphere 0 to the last, every thread with spheres, moved at most once per 100 steps (the
-balancing's interval)."""
+contact passes. With --profile, run.json reports each thread's wait at the ends of the parallel
+loops: one entry per thread, each between 0 and the loop time (and none on one thread); and the
+split of the spheres between the threads: from sphere 0 to the last, every thread with spheres.
+That the split follows the threads' work is tested in tests/lib/simulation_threads_test.cpp,
+with a thread made slow on purpose."""
 
 import json
 import shutil
@@ -48,8 +49,7 @@ def test(exe, source):
                   cut[-1] == perf["spheres"] == 1200 and
                   all(a < b for a, b in zip(cut, cut[1:])),
                   f"{threads} threads: team_cut = {cut}")
-            check(isinstance(moves, int) and 0 <= moves <= 600 // 100,
-                  f"{threads} threads: team_cut_moves = {moves}")
+            check(isinstance(moves, int) and moves >= 0, f"{threads} threads: team_cut_moves = {moves}")
         compared = 0
         for f in sorted(outputs[1].iterdir()):
             if f.name == "run.json":  # timings

@@ -267,12 +267,12 @@ TEST_CASE("bond term: threads change no bit, bonds across ranges and out of sphe
     const std::size_t n = start.p.size();
     REQUIRE(n >= default_grain);  // a real team from two threads on
 
-    // The schedule: thread t gets exactly the groups with a bond that touches its spheres.
+    // The schedule: range t gets exactly the groups with a bond that touches its spheres.
     for (std::size_t team = 1; team <= 4; ++team) {
         const BondSchedule s = BondSchedule::of(start.bonds, n, team);
         REQUIRE(s.runs.size() == team);
         for (std::size_t t = 0; t < team; ++t) {
-            const auto [first, last] = team_range(n, t, team);
+            const auto [first, last, index, count] = range_of(n, t, team);
             const auto in = [&](std::int32_t x) {
                 return static_cast<std::size_t>(x) >= first && static_cast<std::size_t>(x) < last;
             };
@@ -300,7 +300,7 @@ TEST_CASE("bond term: threads change no bit, bonds across ranges and out of sphe
     };
     std::vector<Result> results;
     std::size_t across = 0;  // bonds whose spheres lie in the two threads' ranges, for 2
-    const std::size_t half = team_range(n, 0, 2).second;
+    const std::size_t half = range_of(n, 0, 2).end;
     for (std::size_t b = 0; b < start.bonds.size(); ++b)
         across += (static_cast<std::size_t>(start.bonds.i[b]) < half) !=
                   (static_cast<std::size_t>(start.bonds.j[b]) < half);

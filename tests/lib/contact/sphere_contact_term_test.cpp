@@ -222,15 +222,17 @@ TEST_CASE("sphere contacts: threads change no bit when every range holds partner
 
 namespace {
 
-/// The contact term behind a plain ForceTerm: it does not watch the drift, so every evaluation
-/// makes the list's own full stale check (and the simulation evaluates term by term).
+/// The contact term without the drift's bounds (StepContext::moved): every evaluation makes the
+/// list's own full stale check.
 class UnwatchedContacts final : public ForceTerm {
   public:
     explicit UnwatchedContacts(std::unique_ptr<SphereContactTerm> t) : t_(std::move(t)) {}
     std::string name() const override { return t_->name(); }
     std::string describe() const override { return t_->describe(); }
     TermEnergy compute(const Particles& p, ForceTorque& ft, const StepContext& ctx) override {
-        return t_->compute(p, ft, ctx);
+        StepContext unwatched = ctx;
+        unwatched.moved = nullptr;
+        return t_->compute(p, ft, unwatched);
     }
     std::vector<TimeStepLimit> time_step_limits(const Particles& p) const override {
         return t_->time_step_limits(p);
@@ -245,8 +247,9 @@ class UnwatchedContacts final : public ForceTerm {
 
 TEST_CASE("sphere contacts: the stale check after the drift rebuilds when the full check does",
           "[contact][neighbor]") {
-    // The drift's block-by-block check (on two threads) against the full pass over the spheres
-    // before every evaluation, with a thin skin that makes the list go stale every few steps.
+    // The bounds from the drift's block-by-block steps (on two threads) against the full pass
+    // over the spheres before every evaluation, with a thin skin that makes the list go stale every
+    // few steps.
     const int before = thread_count();
     set_thread_count(2);
     const double skin = 0.02e-3;
@@ -256,7 +259,6 @@ TEST_CASE("sphere contacts: the stale check after the drift rebuilds when the fu
         std::vector<std::unique_ptr<ForceTerm>> terms;
         terms.push_back(contacts({material(0.5, 0.5), material(0.8, 0.3)}, nullptr, skin));
         const auto* term = static_cast<SphereContactTerm*>(terms[0].get());
-        REQUIRE(term->watches_drift());
         Simulation sim(watched, std::move(terms), 2e-7, 0.0);
         for (int s = 0; s < 1000; ++s) {
             sim.step();
@@ -268,7 +270,6 @@ TEST_CASE("sphere contacts: the stale check after the drift rebuilds when the fu
         terms.push_back(std::make_unique<UnwatchedContacts>(
             contacts({material(0.5, 0.5), material(0.8, 0.3)}, nullptr, skin)));
         const auto* term = static_cast<UnwatchedContacts*>(terms[0].get());
-        REQUIRE_FALSE(term->watches_drift());
         Simulation sim(full, std::move(terms), 2e-7, 0.0);
         for (int s = 0; s < 1000; ++s) {
             sim.step();
