@@ -12,6 +12,7 @@ add_library(fiberdem_lib STATIC
   contact/hertz_time_step.cpp
   contact/neighbor_list.cpp
   contact/sphere_contact_term.cpp
+  contact/reference_contacts.cpp
   wall/plane_wall.cpp
   wall/mesh_topology.cpp
   wall/triangle_grid.cpp

@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "lib/contact/hertz_time_step.hpp"
+#include "lib/contact/sphere_pair.hpp"
 #include "lib/cpu_dispatch.hpp"
 #include "lib/parallel.hpp"
 #include "lib/simd/lanes.hpp"
@@ -89,6 +90,16 @@ struct PairOutcome {
     double energy, dissipation, delta;
 };
 
+/// Sphere index_of(l) in lane l.
+template <class L, class Index>
+[[gnu::always_inline]] inline SphereOf<L> sphere_in_lanes(const Particles& p, Index index_of) {
+    return SphereOf<L>{lanes3<L>([&](int l) { return p.velocity[index_of(l)]; }),
+                       lanes3<L>([&](int l) { return p.angular_velocity[index_of(l)]; }),
+                       lanes<L>([&](int l) { return p.radius[index_of(l)]; }),
+                       lanes<L>([&](int l) { return p.mass[index_of(l)]; }),
+                       lanes<L>([&](int l) { return p.fixed[index_of(l)] ? 1.0 : 0.0; })};
+}
+
 /// The pairs t[0 .. count) (count <= L::width) in the lanes of L: lane l is pair t[l]; lanes
 /// past count repeat pair 0 and are dropped. Advances the pairs' histories in c.history.
 template <class L>
@@ -100,50 +111,22 @@ template <class L>
     auto coeff = [&](int l) -> const HertzMindlinPair& {
         return (*c.pairs)(p.material[pair(l).i], p.material[pair(l).j]);
     };
-    const V d = lanes3<L>([&](int l) { return pair(l).d; });
-    const L dist2 = lanes<L>([&](int l) { return pair(l).dist2; });
-    const L r_i = lanes<L>([&](int l) { return p.radius[pair(l).i]; });
-    const L r_j = lanes<L>([&](int l) { return p.radius[pair(l).j]; });
-    const L r_sum = r_i + r_j;
-    const L dist = sqrt(dist2);
-    const L delta = r_sum - dist;
-    const V n_ji = (L(1.0) / dist) * d;  // one division, not three
-    // Both contact points at the middle of the overlap: arm_i = -(r_i - delta/2) n,
-    // arm_j = +(r_j - delta/2) n, the same point seen from both centres, so that the torques
-    // conserve angular momentum exactly.
-    const V arm_i = -(r_i - 0.5 * delta) * n_ji;
-    const V arm_j = (r_j - 0.5 * delta) * n_ji;
-    const V v_rel = lanes3<L>([&](int l) { return p.velocity[pair(l).i]; }) +
-                    lanes3<L>([&](int l) { return p.angular_velocity[pair(l).i]; }).cross(arm_i) -
-                    lanes3<L>([&](int l) { return p.velocity[pair(l).j]; }) -
-                    lanes3<L>([&](int l) { return p.angular_velocity[pair(l).j]; }).cross(arm_j);
-    // R* = r_i r_j / (r_i + r_j) and m* = m_i m_j / (m_i + m_j) from one division; a fixed
-    // sphere counts as infinitely heavy (two fixed spheres are never listed).
-    const L m_i = lanes<L>([&](int l) { return p.mass[pair(l).i]; });
-    const L m_j = lanes<L>([&](int l) { return p.mass[pair(l).j]; });
-    const L m_sum = m_i + m_j;
-    const L q = L(1.0) / (r_sum * m_sum);
-    const L fixed_i = lanes<L>([&](int l) { return p.fixed[pair(l).i] ? 1.0 : 0.0; });
-    const L fixed_j = lanes<L>([&](int l) { return p.fixed[pair(l).j] ? 1.0 : 0.0; });
-    const L m_star =
-        if_greater(fixed_i, 0.5, m_j, if_greater(fixed_j, 0.5, m_i, L(m_i * m_j * r_sum * q)));
     const struct {
-        L Y_star, G_star, R_star, m_star, beta, mu;
-    } coefficients{lanes<L>([&](int l) { return coeff(l).Y_star; }),
-                   lanes<L>([&](int l) { return coeff(l).G_star; }),
-                   r_i * r_j * m_sum * q,
-                   m_star,
-                   lanes<L>([&](int l) { return coeff(l).beta; }),
-                   lanes<L>([&](int l) { return coeff(l).mu; })};
+        L Y_star, G_star, beta, mu;
+    } material_pair{lanes<L>([&](int l) { return coeff(l).Y_star; }),
+                    lanes<L>([&](int l) { return coeff(l).G_star; }),
+                    lanes<L>([&](int l) { return coeff(l).beta; }),
+                    lanes<L>([&](int l) { return coeff(l).mu; })};
     V xi = lanes3<L>([&](int l) { return c.history[pair(l).k]; });
-    const ContactResultOf<L> r = hertz_mindlin<L>(
-        coefficients, ContactKinematicsOf<L>{delta, n_ji, v_rel, d, dist2}, xi, dt);
-    const V torque_i = arm_i.cross(r.force_on_a);
-    const V torque_j = r.force_on_a.cross(arm_j);
+    const SpherePairResultOf<L> r =
+        sphere_pair<L>(material_pair, sphere_in_lanes<L>(p, [&](int l) { return pair(l).i; }),
+                       sphere_in_lanes<L>(p, [&](int l) { return pair(l).j; }),
+                       lanes3<L>([&](int l) { return pair(l).d; }),
+                       lanes<L>([&](int l) { return pair(l).dist2; }), xi, dt);
     for (int l = 0; l < count; ++l) {
         c.history[t[l].k] = lane(xi, l);
-        out[l] = {lane(r.force_on_a, l), lane(torque_i, l), lane(torque_j, l),
-                  r.energy[l],           r.dissipation[l],  delta[l]};
+        out[l] = {lane(r.force_on_i, l), lane(r.torque_on_i, l), lane(r.torque_on_j, l),
+                  r.energy[l],           r.dissipation[l],       r.delta[l]};
     }
 }
 

@@ -34,9 +34,10 @@ class SphereContactTerm final : public ForceTerm, public TermState {
 
     std::string name() const override { return "sphere-sphere contacts (Hertz-Mindlin)"; }
     std::string describe() const override;
-    /// Rebuilds the list when it is stale or a bond has broken since the last build (the bonds
-    /// mark their breaks after the evaluation they break in: the pair is listed from the next),
-    /// then the rows of each range, then what the rows left for later ranges.
+    /// Rebuilds the list when it is stale or a bond has broken since the last build (a bond
+    /// term before this one marks its breaks at the end of its own evaluation: the pair is
+    /// listed from the same step), then the rows of each range, then what the rows left for
+    /// later ranges.
     TermEnergy compute(const Particles& p, ForceTorque& ft, const StepContext& ctx) override;
     std::vector<TimeStepLimit> time_step_limits(const Particles& p) const override;
     bool centre_of_mass_neutral() const override { return true; }

@@ -26,12 +26,7 @@ constexpr double same_point = 1e-9;
 // when their normals are this close (a sphere rolling across an edge onto the next face).
 constexpr double history_transfer_cos = 0.9;
 
-struct Found {
-    std::int32_t feature;
-    std::int32_t triangle;
-    Vec3 q;        // closest point, wall frame at t = 0
-    double dist2;  // squared distance to the sphere centre
-};
+using Found = MeshContactPoint;
 
 TriangleClosest closest(const TriangleMesh& m, std::int32_t t, const Vec3& x) {
     const auto& tri = m.triangles[t];
@@ -111,10 +106,59 @@ TermEnergy MeshWallTerm::compute(const Particles& p, ForceTorque& ft, const Step
     return total;
 }
 
+int MeshWallTerm::contact_points(const Wall& w, const Vec3& x, double r,
+                                 std::span<const std::int32_t> candidates, Found* found) {
+    const TriangleMesh& mesh = w.def.mesh;
+    const MeshTopology& topo = w.topology;
+    const double r2 = r * r;
+    // Closest point of every triangle within reach; keep the valid features once.
+    int n_found = 0;
+    Found nearest{-1, -1, Vec3::Zero(), std::numeric_limits<double>::infinity()};
+    for (const std::int32_t t : candidates) {
+        const Vec3& a = mesh.vertices[mesh.triangles[t][0]];
+        if (std::abs((x - a).dot(w.face_normal[t])) >= r) continue;
+        const TriangleClosest cp = closest(mesh, t, x);
+        const double dist2 = (x - cp.q).squaredNorm();
+        if (dist2 >= r2) continue;
+        const std::int32_t feature = feature_of(topo, mesh, t, cp.region);
+        if (dist2 < nearest.dist2) nearest = Found{feature, t, cp.q, dist2};
+        if (cp.region != TriangleRegion::face) {
+            // An edge or vertex counts once, from its owner, and only when every triangle
+            // that shares it agrees that it holds the closest point.
+            const bool is_vertex = feature >= topo.vertex_feature(0);
+            const std::int32_t id =
+                is_vertex ? feature - topo.vertex_feature(0) : feature - topo.edge_feature(0);
+            const std::int32_t owner = is_vertex ? topo.vertex_owner(id) : topo.edge_owner(id);
+            if (owner != t) continue;
+            const auto& start = is_vertex ? topo.vertex_triangle_start : topo.edge_triangle_start;
+            const auto& list = is_vertex ? topo.vertex_triangles : topo.edge_triangles;
+            if (!all_agree(topo, mesh, list.data() + start[id], list.data() + start[id + 1],
+                           feature, x))
+                continue;
+        }
+        // The same point reached through two triangles (a tie on a shared edge) is one.
+        bool duplicate = false;
+        for (int k = 0; k < n_found; ++k)
+            duplicate |= (found[k].q - cp.q).squaredNorm() <= sqr(same_point * r);
+        if (!duplicate && n_found < max_features) found[n_found++] = Found{feature, t, cp.q, dist2};
+    }
+    // Round-off at a feature boundary can reject every candidate: keep the nearest then.
+    if (n_found == 0 && nearest.triangle >= 0) found[n_found++] = nearest;
+    return n_found;
+}
+
+std::vector<MeshContactPoint> MeshWallTerm::contact_points(std::size_t w, const Vec3& x,
+                                                           double r) const {
+    std::vector<std::int32_t> every(walls_[w].def.mesh.triangles.size());
+    for (std::size_t t = 0; t < every.size(); ++t) every[t] = static_cast<std::int32_t>(t);
+    std::array<Found, max_features> found;
+    const int n = contact_points(walls_[w], x, r, every, found.data());
+    return std::vector<MeshContactPoint>(found.begin(), found.begin() + n);
+}
+
 TermEnergy MeshWallTerm::compute_wall(Wall& w, std::size_t index, const Particles& p,
                                       ForceTorque& ft, const StepContext& ctx) {
     const TriangleMesh& mesh = w.def.mesh;
-    const MeshTopology& topo = w.topology;
     if (w.reach == 0.0) {
         // The grid lists every triangle within the largest radius of a cell.
         double r_max = 0.0;
@@ -138,43 +182,9 @@ TermEnergy MeshWallTerm::compute_wall(Wall& w, std::size_t index, const Particle
         const auto candidates = w.grid.candidates(x);
         if (candidates.empty()) continue;
         const double r = p.radius[i];
-        const double r2 = r * r;
 
-        // 1. Closest point of every triangle within reach; keep the valid features once.
-        int n_found = 0;
-        Found nearest{-1, -1, Vec3::Zero(), std::numeric_limits<double>::infinity()};
-        for (const std::int32_t t : candidates) {
-            const Vec3& a = mesh.vertices[mesh.triangles[t][0]];
-            if (std::abs((x - a).dot(w.face_normal[t])) >= r) continue;
-            const TriangleClosest cp = closest(mesh, t, x);
-            const double dist2 = (x - cp.q).squaredNorm();
-            if (dist2 >= r2) continue;
-            const std::int32_t feature = feature_of(topo, mesh, t, cp.region);
-            if (dist2 < nearest.dist2) nearest = Found{feature, t, cp.q, dist2};
-            if (cp.region != TriangleRegion::face) {
-                // An edge or vertex counts once, from its owner, and only when every triangle
-                // that shares it agrees that it holds the closest point.
-                const bool is_vertex = feature >= topo.vertex_feature(0);
-                const std::int32_t id =
-                    is_vertex ? feature - topo.vertex_feature(0) : feature - topo.edge_feature(0);
-                const std::int32_t owner = is_vertex ? topo.vertex_owner(id) : topo.edge_owner(id);
-                if (owner != t) continue;
-                const auto& start =
-                    is_vertex ? topo.vertex_triangle_start : topo.edge_triangle_start;
-                const auto& list = is_vertex ? topo.vertex_triangles : topo.edge_triangles;
-                if (!all_agree(topo, mesh, list.data() + start[id], list.data() + start[id + 1],
-                               feature, x))
-                    continue;
-            }
-            // The same point reached through two triangles (a tie on a shared edge) is one.
-            bool duplicate = false;
-            for (int k = 0; k < n_found; ++k)
-                duplicate |= (found[k].q - cp.q).squaredNorm() <= sqr(same_point * r);
-            if (!duplicate && n_found < max_features)
-                found[n_found++] = Found{feature, t, cp.q, dist2};
-        }
-        // Round-off at a feature boundary can reject every candidate: keep the nearest then.
-        if (n_found == 0 && nearest.triangle >= 0) found[n_found++] = nearest;
+        // 1. The contact points: a closest point per feature touched.
+        const int n_found = contact_points(w, x, r, candidates, found.data());
         if (n_found == 0) continue;
 
         // 2. The old contacts of this sphere, for their histories.

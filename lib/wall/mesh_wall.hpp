@@ -3,6 +3,7 @@
 // face, edge and vertex contact, each shared edge and vertex counted once, fixed or moving with a
 // prescribed velocity and angular velocity (a rotating drum).
 
+#include <span>
 #include <string>
 #include <vector>
 
@@ -38,6 +39,14 @@ struct MeshContact {
 /// are counted once per feature and point: a face always; an edge or vertex only when every
 /// triangle sharing it has its closest point there (the sphere centre lies in the feature's
 /// Voronoi region) and only from its lowest-numbered triangle.
+/// One point where a sphere touches a mesh wall.
+struct MeshContactPoint {
+    std::int32_t feature;   ///< MeshTopology's feature id (face, edge or vertex)
+    std::int32_t triangle;  ///< a triangle that holds it
+    Vec3 q;                 ///< the closest point, wall frame at t = 0 [m]
+    double dist2;           ///< squared distance to the sphere centre [m^2]
+};
+
 class MeshWallTerm final : public ForceTerm, public TermState {
   public:
     /// sphere_materials[k] is the contact material of material index k; v_impact [m/s] is the
@@ -63,6 +72,12 @@ class MeshWallTerm final : public ForceTerm, public TermState {
     const MeshTopology& topology(std::size_t w) const { return walls_[w].topology; }
     const MeshWall& wall(std::size_t w) const { return walls_[w].def; }
 
+    /// Where a sphere of radius r [m] centred at x touches wall w (x in the wall's frame at
+    /// t = 0): one closest point per mesh feature (face, edge or vertex) it touches, each
+    /// counted once, however many triangles share it. The loop calls the same function on the
+    /// triangles its grid lists near x; this one takes every triangle (for tests).
+    std::vector<MeshContactPoint> contact_points(std::size_t w, const Vec3& x, double r) const;
+
   private:
     struct Wall {
         MeshWall def;
@@ -75,6 +90,9 @@ class MeshWallTerm final : public ForceTerm, public TermState {
     };
     TermEnergy compute_wall(Wall& w, std::size_t index, const Particles& p, ForceTorque& ft,
                             const StepContext& ctx);
+    /// contact_points among `candidates`, into found (room for max_features); returns how many.
+    static int contact_points(const Wall& w, const Vec3& x, double r,
+                              std::span<const std::int32_t> candidates, MeshContactPoint* found);
 
     std::vector<Wall> walls_;
     std::vector<ContactMaterial> sphere_materials_;

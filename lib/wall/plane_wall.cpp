@@ -150,34 +150,8 @@ template <bool Bounded, class L>
         if (!near) continue;
         for (std::size_t i = c0; i < c1; ++i) {
             if (p.fixed[i]) continue;
-            const Vec3 d = p.position[i] - at.point;
-            const double h = d.dot(at.normal);  // signed distance from the plane
             const double r = p.radius[i];
-            double delta = 0.0;
-            Vec3 n = at.normal;
-            if constexpr (!Bounded) {
-                delta = r - h;
-            } else {
-                if (std::abs(h) >= r) {
-                    delta = 0.0;
-                } else {
-                    // Closest point of the plate: clamp the in-plane coordinates.
-                    const double a = d.dot(at.axis_u), b = d.dot(at.axis_v);
-                    const double a_c = std::clamp(a, -wall.half_u, wall.half_u);
-                    const double b_c = std::clamp(b, -wall.half_v, wall.half_v);
-                    if (a_c == a && b_c == b) {
-                        // Face: the side the centre is on.
-                        delta = r - std::abs(h);
-                        if (h < 0.0) n = -at.normal;
-                    } else {
-                        // Edge or corner.
-                        const Vec3 gap = d - a_c * at.axis_u - b_c * at.axis_v;
-                        const double dist = gap.norm();
-                        delta = r - dist;
-                        if (delta > 0.0) n = gap / dist;
-                    }
-                }
-            }
+            const auto [delta, n] = plane_contact_point<Bounded>(wall, at, p.position[i], r);
             if (delta <= 0.0) continue;  // no contact, or it opened: no history
             const auto sphere = static_cast<std::int32_t>(i);
             while (a < last.sphere.size() && last.sphere[a] < sphere) ++a;

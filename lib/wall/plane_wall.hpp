@@ -4,6 +4,8 @@
 // deep it is) and bounded rectangles (a two-sided plate of zero thickness with face, edge and
 // corner contact), either of them fixed or moving with a prescribed velocity and angular velocity.
 
+#include <algorithm>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -98,5 +100,39 @@ class PlaneWallTerm final : public ForceTerm, public TermState {
     std::vector<Vec3> wall_force_;
     std::vector<std::size_t> wall_contacts_;
 };
+
+/// Where a sphere touches a wall: the overlap delta [m] (> 0 in contact) and the unit normal n
+/// from the wall towards the sphere centre.
+struct WallContactPoint {
+    double delta;
+    Vec3 n;
+};
+
+/// Where a sphere of radius r [m] centred at x touches plane wall `wall`, which stands at `at`
+/// now (Bounded: wall.bounded()). An infinite plane is a half space: delta = r - h however deep
+/// the centre is. A rectangle is a two-sided plate: its face on the centre's side, or its nearest
+/// edge or corner. The loop of PlaneWallTerm and the tests call this one function.
+template <bool Bounded>
+inline WallContactPoint plane_contact_point(const PlaneWall& wall, const PlaneWallTerm::Now& at,
+                                            const Vec3& x, double r) {
+    const Vec3 d = x - at.point;
+    const double h = d.dot(at.normal);  // signed distance from the plane
+    if constexpr (!Bounded) {
+        return {r - h, at.normal};
+    } else {
+        if (std::abs(h) >= r) return {0.0, at.normal};
+        // Closest point of the plate: clamp the in-plane coordinates.
+        const double a = d.dot(at.axis_u), b = d.dot(at.axis_v);
+        const double a_c = std::clamp(a, -wall.half_u, wall.half_u);
+        const double b_c = std::clamp(b, -wall.half_v, wall.half_v);
+        // Face: the side the centre is on.
+        if (a_c == a && b_c == b) return {r - std::abs(h), h < 0.0 ? Vec3(-at.normal) : at.normal};
+        // Edge or corner.
+        const Vec3 gap = d - a_c * at.axis_u - b_c * at.axis_v;
+        const double dist = gap.norm();
+        const double delta = r - dist;
+        return {delta, delta > 0.0 ? Vec3(gap / dist) : at.normal};
+    }
+}
 
 }  // namespace fiberdem

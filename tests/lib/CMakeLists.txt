@@ -11,6 +11,7 @@ add_executable(lib_tests
   contact/contact_lanes_test.cpp
   contact/hertz_restitution_test.cpp
   contact/sphere_contact_term_test.cpp
+  contact/reference_contacts_test.cpp
   contact/sphere_contact_gradient_test.cpp
   contact/fiber_contact_test.cpp
   wall/plane_wall_test.cpp
@@ -18,6 +19,7 @@ add_executable(lib_tests
   wall/mesh_wall_test.cpp
   wall/plane_wall_gradient_test.cpp
   wall/mesh_wall_gradient_test.cpp
+  wall/wall_contact_point_test.cpp
   force/gravity_test.cpp
   force/viscous_damping_test.cpp
   force/term_regression_test.cpp
