@@ -8,7 +8,12 @@ find_package(nlohmann_json 3 CONFIG REQUIRED)
 find_package(ZLIB REQUIRED)
 
 add_library(fiberdem_app STATIC
-  scene.cpp
+  scene/toml_reader.cpp
+  scene/scene_schema.cpp
+  scene/material_schema.cpp
+  scene/fiber_schema.cpp
+  scene/placement_schema.cpp
+  scene/wall_schema.cpp
   build_model.cpp
   fiber_source.cpp
   run.cpp

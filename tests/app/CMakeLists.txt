@@ -15,7 +15,7 @@ target_compile_definitions(app_output_tests PRIVATE
 catch_discover_tests(app_output_tests)
 # --- end app_output_tests ------------------------------------------------------------------------
 
-# --- scene_tests: scene file parsing and validation (app/scene.cpp) -----------------------------
+# --- scene_tests: scene file parsing and validation (app/scene/) ----------------------------------
 # Each test case writes its TOML files into a fresh directory under the system temp folder.
 add_executable(scene_tests scene_test.cpp)
 target_link_libraries(scene_tests PRIVATE fiberdem_app fiberdem_catch_main fiberdem_warnings)

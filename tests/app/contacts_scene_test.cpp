@@ -163,19 +163,20 @@ TEST_CASE("scene contacts: bad rectangle, motion and [contacts] values are clear
         return s;
     };
     CHECK_THAT(error_of(replaced("half_size = [0.01, 0.02]", "half_size = [0.01]")),
-               Contains("walls[0].half_size = [0.01]: must be an array of 2 numbers > 0 [m]"));
+               Contains("walls[0].half_size = [ 0.01 ]: must be an array of 2 numbers > 0 [m]"));
     CHECK_THAT(error_of(replaced("half_size = [0.01, 0.02]", "half_size = [0.01, -1]")),
-               Contains("walls[0].half_size = [0.01, -1]: must be an array of 2 numbers > 0"));
+               Contains("walls[0].half_size = [ 0.01, -1 ]: must be an array of 2 numbers > 0"));
     CHECK_THAT(error_of(replaced("half_size = [0.01, 0.02]\n", "")),
                Contains("walls[0].half_size: missing required key"));
     CHECK_THAT(error_of(replaced("material", "axis = [0, 0, 3]\nmaterial")),
-               Contains("walls[0].axis = [0, 0, 3]: must not be parallel to the normal"));
+               Contains("walls[0].axis = [ 0, 0, 3 ]: must not be parallel to the normal"));
     CHECK_THAT(error_of(replaced("centre", "point = [0, 0, 0]\ncentre")),
                Contains("walls[0].point: not a key of type = \"rectangle\" walls; valid keys: "
                         "type, centre, normal, axis, half_size, material, velocity, "
                         "angular_velocity, rotation_centre"));
-    CHECK_THAT(error_of(replaced("material", "velocity = [0, 1]\nmaterial")),
-               Contains("walls[0].velocity = [0, 1]: must be an array of 3 finite numbers [m/s]"));
+    CHECK_THAT(
+        error_of(replaced("material", "velocity = [0, 1]\nmaterial")),
+        Contains("walls[0].velocity = [ 0, 1 ]: must be an array of 3 finite numbers [m/s]"));
     CHECK_THAT(error_of("\n[contacts]\nskin = 0\n"), Contains("contacts.skin = 0: must be"));
     CHECK_THAT(error_of("\n[contacts]\nsphere_sphere = \"sometimes\"\n"),
                Contains("contacts.sphere_sphere = \"sometimes\": must be \"auto\", true, false, "

@@ -1,5 +1,5 @@
 // Fiber sources and mesh walls of a scene (app/fiber_source.cpp, the [[fibers]] and [[walls]]
-// keys of app/scene.cpp, app/build_model.cpp): gmsh files with physical groups mapped to fiber
+// keys of app/scene/, app/build_model.cpp): gmsh files with physical groups mapped to fiber
 // properties, placement, copies, triangle-mesh walls; numbers against hand values.
 
 #include "app/fiber_source.hpp"
@@ -302,7 +302,7 @@ TEST_CASE("fiber source: bad gmsh sources and new keys are refused with the key 
     CHECK_THAT(
         message(fiber +
                 "file = \"fiber.txt\"\ncopies = { random = 3, box = [[0, 0, 0], [1, 0, 1]] }\n"),
-        Contains("fibers[0].copies.box = [[0, 0, 0], [1, 0, 1]]: must be [[x0, y0, z0], "
+        Contains("fibers[0].copies.box = [ [ 0, 0, 0 ], [ 1, 0, 1 ] ]: must be [[x0, y0, z0], "
                  "[x1, y1, z1]] [m] with x0 < x1"));
     CHECK_THAT(message(fiber + "file = \"fiber.txt\"\nscale = -1\n"),
                Contains("fibers[0].scale = -1: must be > 0"));

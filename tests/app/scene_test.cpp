@@ -1,4 +1,4 @@
-// Scene parsing and validation (app/scene.cpp): exact values, defaults, path resolution, and one
+// Scene parsing and validation (app/scene/): exact values, defaults, path resolution, and one
 // clear SceneError per kind of bad input (DESIGN.md §8, STYLE.md §6).
 
 #include "app/scene.hpp"
@@ -367,8 +367,20 @@ TEST_CASE("load_scene: syntax errors, missing keys, wrong types", "[scene][error
     SECTION("gravity with two components") {
         const std::string e =
             error_of(with(minimal_scene, "duration = 1", "duration = 1\ngravity = [0, -9.81]"));
-        CHECK_THAT(e, Contains("simulation.gravity = [0, -9.81]: must be an array of 3 finite "
+        CHECK_THAT(e, Contains("simulation.gravity = [ 0, -9.81 ]: must be an array of 3 finite "
                                "numbers [m/s^2]"));
+    }
+    SECTION("values print as TOML on one line, floats exactly") {
+        // toml++ would wrap an array holding nan onto several lines, and print 0.7 as
+        // 0.69999999999999996 at its full 17 digits.
+        CHECK_THAT(error_of(with(minimal_scene, "duration = 1",
+                                 "duration = 1\ngravity = [0.7, nan, -inf]")),
+                   Contains("simulation.gravity = [ 0.7, nan, -inf ]: must be an array of 3 "
+                            "finite numbers [m/s^2]"));
+        CHECK_THAT(error_of(with(minimal_scene, "duration = 1", "duration = -1.0000001")),
+                   Contains("simulation.duration = -1.0000001000000001: must be > 0 s"));
+        CHECK_THAT(error_of(with(minimal_scene, "duration = 1", "duration = { s = 1 }")),
+                   Contains("simulation.duration = { s = 1 }: must be a number > 0 s"));
     }
     SECTION("bending = \"yes\"") {
         const std::string e =
@@ -410,7 +422,7 @@ TEST_CASE("load_scene: walls", "[scene][errors]") {
     SECTION("zero normal") {
         const std::string e = error_of(std::string(minimal_scene) +
                                        with(wall, "normal = [0, 0, 1]", "normal = [0, 0, 0]"));
-        CHECK_THAT(e, Contains("walls[0].normal = [0, 0, 0]: must be a nonzero finite vector"));
+        CHECK_THAT(e, Contains("walls[0].normal = [ 0, 0, 0 ]: must be a nonzero finite vector"));
     }
     SECTION("missing point") {
         const std::string e =
