@@ -20,6 +20,7 @@ add_library(fiberdem_lib STATIC
   force/gravity.cpp
   force/viscous_damping.cpp
   integrate/velocity_verlet.cpp
+  integrate/clamps.cpp
   parallel.cpp
   team_size.cpp
   simulation.cpp

@@ -22,10 +22,18 @@ Momentum momentum(const Particles& p) {
 }
 
 Simulation::Simulation(Particles& p, std::vector<std::unique_ptr<ForceTerm>> terms, double dt,
-                       double energy_floor)
-    : p_(p), terms_(std::move(terms)), dt_(dt), energy_floor_(energy_floor) {
+                       double energy_floor, Clamps clamps)
+    : p_(p),
+      terms_(std::move(terms)),
+      dt_(dt),
+      energy_floor_(energy_floor),
+      clamps_(std::move(clamps)) {
+    // The clamps' spheres move from the start: the dashpots see their velocities.
+    clamps_.place(p_, time_, nullptr);
     // No time passes in the initial evaluation: contact histories must not advance.
-    const TermEnergy e = evaluate_forces(StepContext{time_, 0.0});
+    TermEnergy e = evaluate_forces(StepContext{time_, 0.0});
+    clamp_power_ = clamps_.power(p_, ft_);
+    e.work += clamp_power_;
     energy_.kinetic = kinetic_energy(p_);
     energy_.elastic = e.potential;
     energy_.external = e.external;
@@ -92,10 +100,18 @@ void Simulation::step() {
     integrator_.kick_drift(p_, ft_, dt_, moved_);
     ++steps_;
     time_ = static_cast<double>(steps_) * dt_;  // no accumulated round-off
+    clamps_.place(p_, time_, &moved_);          // the integrator leaves fixed spheres alone
     const auto forces_start = profiling_ ? Clock::now() : Clock::time_point{};
-    const TermEnergy e = evaluate_forces(StepContext{time_, dt_, &moved_});
+    TermEnergy e = evaluate_forces(StepContext{time_, dt_, &moved_});
     const auto kick_start = profiling_ ? Clock::now() : Clock::time_point{};
+    if (!clamps_.empty()) {
+        const double power = clamps_.power(p_, ft_);
+        clamp_work_ += 0.5 * dt_ * (clamp_power_ + power);
+        clamp_power_ = power;
+        e.work += power;
+    }
     const VelocityVerlet::Motion motion = integrator_.kick(p_, ft_, dt_);
+    clamps_.place(p_, time_, nullptr);  // the kick zeroed the fixed spheres' velocities
     book(e, motion);
     check();
     const auto end = Clock::now();
@@ -222,6 +238,8 @@ StateArchive Simulation::export_state() const {
               energy_.broken_bonds, dissipation_power_, work_power_, max_wall_work_, initial_total_,
               initial_internal_, max_external_work_, initial_external_, initial_internal_cm_});
     a.put_value("simulation.momentum", momentum_);
+    if (!clamps_.empty())
+        a.put("simulation.clamp_work", std::vector<double>{clamp_work_, clamp_power_});
     for (std::size_t k = 0; k < terms_.size(); ++k)
         if (const TermState* t = terms_[k]->state()) t->export_state(a, term_prefix(k));
     return a;
@@ -260,6 +278,11 @@ void Simulation::import_state(const StateArchive& in) {
     initial_external_ = e[12];
     initial_internal_cm_ = e[13];
     momentum_ = in.get_value<Vec3>("simulation.momentum");
+    if (!clamps_.empty()) {
+        const std::vector<double> w = in.get<double>("simulation.clamp_work", 2);
+        clamp_work_ = w[0];
+        clamp_power_ = w[1];
+    }
     for (std::size_t k = 0; k < terms_.size(); ++k)
         if (TermState* t = terms_[k]->state()) t->import_state(in, term_prefix(k));
     moved_.clear();

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "lib/force/force_term.hpp"
+#include "lib/integrate/clamps.hpp"
 #include "lib/integrate/velocity_verlet.hpp"
 #include "lib/parallel.hpp"
 #include "lib/state/state_archive.hpp"
@@ -16,11 +17,11 @@
 namespace fiberdem {
 
 struct EnergyBalance {
-    double kinetic = 0.0;       ///< translation + rotation [J]
-    double elastic = 0.0;       ///< stored in bonds and contacts [J]
-    double external = 0.0;      ///< gravitational potential [J]
-    double dissipated = 0.0;    ///< integrated dissipation since t = 0 [J]
-    double work = 0.0;          ///< work done on the spheres by moving walls since t = 0 [J]
+    double kinetic = 0.0;     ///< translation + rotation [J]
+    double elastic = 0.0;     ///< stored in bonds and contacts [J]
+    double external = 0.0;    ///< gravitational potential [J]
+    double dissipated = 0.0;  ///< integrated dissipation since t = 0 [J]
+    double work = 0.0;  ///< work done on the spheres by moving walls and clamps since t = 0 [J]
     double broken_bonds = 0.0;  ///< energy the bonds stored when they broke, since t = 0 [J]
     /// Conserved to O(dt^2): kinetic + elastic + external + dissipated + broken_bonds - work.
     double total() const { return kinetic + elastic + external + dissipated + broken_bonds - work; }
@@ -36,9 +37,9 @@ Momentum momentum(const Particles& p);
 class Simulation {
   public:
     /// Evaluates the forces of the initial state. energy_floor [J]: energy errors below it are
-    /// round-off, never divergence.
+    /// round-off, never divergence. clamps: groups of fixed spheres that move (none by default).
     Simulation(Particles& p, std::vector<std::unique_ptr<ForceTerm>> terms, double dt,
-               double energy_floor);
+               double energy_floor, Clamps clamps = {});
     /// Gives the balanced split of the threads back (reset_split): it was this run's.
     ~Simulation();
     Simulation(const Simulation&) = delete;
@@ -56,6 +57,13 @@ class Simulation {
     const ForceTorque& forces() const { return ft_; }
     const std::vector<std::unique_ptr<ForceTerm>>& terms() const { return terms_; }
     const EnergyBalance& energy() const { return energy_; }
+    const Clamps& clamps() const { return clamps_; }
+    /// Work the clamps have done since t = 0 [J] (part of energy().work).
+    double clamp_work() const { return clamp_work_; }
+    /// What the spheres load clamp group g with in the current state (Clamps::reaction).
+    Clamps::Reaction clamp_reaction(std::size_t g) const {
+        return clamps_.reaction(g, p_, ft_, time_);
+    }
 
     /// Set when the last step produced a non-finite state or created energy: what happened.
     const std::optional<std::string>& divergence() const { return divergence_; }
@@ -127,6 +135,9 @@ class Simulation {
     EnergyBalance energy_;
     double dissipation_power_ = 0.0;
     double work_power_ = 0.0;
+    Clamps clamps_;
+    double clamp_work_ = 0.0;
+    double clamp_power_ = 0.0;
     double max_wall_work_ = 0.0;  // largest |work| of the moving walls so far
     double initial_total_ = 0.0;
     double initial_internal_ = 0.0;   // kinetic + elastic at t = 0

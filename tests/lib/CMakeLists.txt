@@ -24,6 +24,7 @@ add_executable(lib_tests
   force/viscous_damping_test.cpp
   force/term_regression_test.cpp
   integrate/velocity_verlet_test.cpp
+  integrate/clamps_test.cpp
   parallel_test.cpp
   team_size_test.cpp
   simulation_threads_test.cpp
