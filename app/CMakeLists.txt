@@ -17,6 +17,9 @@ add_library(fiberdem_app STATIC
   build_model.cpp
   fiber_source.cpp
   run.cpp
+  run_setup.cpp
+  run_outputs.cpp
+  run_loop.cpp
   run_report.cpp
   run_limits.cpp
   output/run_folder.cpp
