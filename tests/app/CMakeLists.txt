@@ -3,7 +3,7 @@ find_package(VTK 9 CONFIG REQUIRED COMPONENTS CommonCore CommonDataModel IOXML
              HINTS "/usr/lib/x86_64-linux-gnu/cmake/paraview-5.11/vtk")
 find_package(nlohmann_json 3 CONFIG REQUIRED)
 
-add_executable(app_output_tests output_test.cpp output_thread_test.cpp)
+add_executable(app_output_tests vtu_writer_test.cpp series_writer_test.cpp output_thread_test.cpp)
 target_link_libraries(app_output_tests PRIVATE
   fiberdem_app fiberdem_catch_main
   VTK::CommonCore VTK::CommonDataModel VTK::IOXML
