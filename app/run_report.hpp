@@ -1,7 +1,7 @@
 #pragma once
 // What `fiberdem run` reports besides the series: the pipeline listing (stderr, --dry-run), the
 // scene and limits echoed into run.json, and the performance block with --profile's breakdown
-// (bench/README.md). The time loop itself is in run.cpp.
+// (bench/README.md). The time loop itself is in run_loop.cpp.
 
 #include <iosfwd>
 #include <nlohmann/json.hpp>
