@@ -15,6 +15,7 @@ add_library(fiberdem_app STATIC
   scene/placement_schema.cpp
   scene/wall_schema.cpp
   build_model.cpp
+  clamp_ends.cpp
   fiber_source.cpp
   run.cpp
   run_setup.cpp

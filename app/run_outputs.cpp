@@ -14,10 +14,11 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-/// The columns of energy.csv (DESIGN.md §6): the energy balance and momenta, then contacts and
-/// walls: counts, the walls' work, and each wall's force (the spheres' force on it, in the order
-/// of [[walls]]).
-std::vector<std::string> energy_columns(const Scene& scene) {
+/// The columns of energy.csv (DESIGN.md §6, docs/output.md): the energy balance and momenta,
+/// then contacts and walls: counts, the walls' work, and each wall's force (the spheres' force
+/// on it, in the order of [[walls]]); then, with clamped ends, the clamps' work and each end's
+/// load.
+std::vector<std::string> energy_columns(const Scene& scene, const std::vector<ClampEnd>& ends) {
     std::vector<std::string> columns = {"step",
                                         "time",
                                         "kinetic",
@@ -37,6 +38,9 @@ std::vector<std::string> energy_columns(const Scene& scene) {
     for (std::size_t w = 0; w < scene.walls.size(); ++w)
         for (const char* axis : {"x", "y", "z"})
             columns.push_back("wall_" + std::to_string(w) + "_force_" + axis);
+    if (ends.empty()) return columns;
+    columns.push_back("clamp_work");
+    for (std::string& c : clamp_columns(ends)) columns.push_back(std::move(c));
     return columns;
 }
 
@@ -88,7 +92,7 @@ SeriesWriter open_series(const RunSetup& run, const std::filesystem::path& dir) 
 /// energy.csv: new, or a resume's continued after the series is cut back to its checkpoint.
 EnergyCsv open_energy_csv(const RunSetup& run, SeriesWriter& writer,
                           const std::filesystem::path& dir) {
-    const std::vector<std::string> columns = energy_columns(run.scene);
+    const std::vector<std::string> columns = energy_columns(run.scene, run.clamp_ends);
     if (!run.resume) return EnergyCsv(dir / "energy.csv", columns);
     const std::size_t outputs = outputs_at_start(run);
     if (writer.continue_series(outputs) != outputs) {
@@ -157,9 +161,22 @@ void RunOutputs::write_state(const Simulation& sim) {
                                static_cast<double>(model.bonds.count_intact())};
     row.push_back(static_cast<double>(contacts_.sphere_contacts()));
     row.push_back(static_cast<double>(contacts_.wall_contacts()));
-    row.push_back(e.work);
+    row.push_back(e.work - sim.clamp_work());
     for (const Vec3& f : contacts_.wall_forces(run_.scene))
         row.insert(row.end(), {f.x(), f.y(), f.z()});
+    if (!run_.clamp_ends.empty()) {
+        row.push_back(sim.clamp_work());
+        for (const ClampEnd& end : run_.clamp_ends) {
+            Clamps::Reaction sum;
+            for (const std::size_t g : end.groups) {
+                const Clamps::Reaction r = sim.clamp_reaction(g);
+                sum.force += r.force;
+                sum.torque += r.torque;
+            }
+            row.insert(row.end(), {sum.force.x(), sum.force.y(), sum.force.z(), sum.torque.x(),
+                                   sum.torque.y(), sum.torque.z()});
+        }
+    }
     csv_.row(row);
     output_seconds_ += std::chrono::duration<double>(Clock::now() - t0).count();
 }

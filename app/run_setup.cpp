@@ -146,8 +146,11 @@ std::optional<RunStatus> prepare_run(const RunOptions& opt, RunSetup& run) {
     // The wall surfaces at t = 0 (the spheres' box there frames the planes), before a resume
     // moves the spheres.
     run.walls = wall_surfaces(scene, model);
+    ClampSet clamps = clamp_set(scene, model);
+    run.clamp_ends = std::move(clamps.ends);
     Simulation& sim =
-        run.sim.emplace(model.particles, std::move(terms), run.dt, energy_floor(scene, model));
+        run.sim.emplace(model.particles, std::move(terms), run.dt, energy_floor(scene, model),
+                        Clamps(model.particles, std::move(clamps.groups)));
     if (run.resume) {
         try {
             check_checkpoint_matches(run.resume->checkpoint_path, run.resume->checkpoint.header,

@@ -9,6 +9,7 @@
 
 #include "app/build_model.hpp"
 #include "app/checkpoint.hpp"
+#include "app/clamp_ends.hpp"
 #include "app/output/wall_mesh.hpp"
 #include "app/resume.hpp"
 #include "app/run.hpp"
@@ -31,6 +32,7 @@ struct RunSetup {
     long first_step = 0;                ///< a resume's checkpoint step, else 0
     CheckpointHeader run_header;        ///< what every checkpoint of this run records
     WallMesh walls;                     ///< the wall surfaces at t = 0
+    std::vector<ClampEnd> clamp_ends;   ///< the fibers' clamped ends, for energy.csv
     std::optional<Simulation> sim;
 
     RunSetup() = default;

@@ -81,8 +81,12 @@ struct FiberSpec {
     int material = 0;                  ///< index into Scene::materials
     bool keep_original_shape = false;  ///< on: rest shape = inserted shape; off: straight
     geometry::Fit fit = geometry::Fit::spacing;
-    int fixed_first = 0;           ///< clamp the first k spheres of every fiber of this source
-    int fixed_last = 0;            ///< clamp the last k spheres
+    int fixed_first = 0;  ///< clamp the first k spheres of every fiber of this source
+    int fixed_last = 0;   ///< clamp the last k spheres
+    /// The clamped ends' motion: velocity [m/s] and angular velocity about each fiber's clamped
+    /// group's centre [rad/s] (zero: at rest).
+    Vec3 fixed_first_velocity = Vec3::Zero(), fixed_last_velocity = Vec3::Zero();
+    Vec3 fixed_first_angular_velocity = Vec3::Zero(), fixed_last_angular_velocity = Vec3::Zero();
     Vec3 velocity = Vec3::Zero();  ///< initial velocity added to every sphere [m/s]
     /// gmsh file: the groups read, each with its properties (one group with an empty name
     /// when the scene names none: every curve). Empty for a curve file.

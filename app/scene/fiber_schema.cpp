@@ -184,6 +184,22 @@ FiberSpec read_fiber(const TomlReader& in, const std::vector<MaterialSpec>& mate
     }
     f.fixed_first = in.count(t, path, "fixed_first").value_or(0);
     f.fixed_last = in.count(t, path, "fixed_last").value_or(0);
+    // An end's motion needs its clamp.
+    const auto motion = [&](std::string_view key, const char* unit, int clamped,
+                            const char* count_key) {
+        const std::optional<Vec3> v = in.vec3(t, path, key, unit);
+        if (v && clamped == 0)
+            in.fail(path + "." + std::string(key),
+                    "moves a clamped end, and this source clamps none: give " + path + "." +
+                        count_key + " >= 1 as well");
+        return v.value_or(Vec3::Zero());
+    };
+    f.fixed_first_velocity = motion("fixed_first_velocity", "m/s", f.fixed_first, "fixed_first");
+    f.fixed_last_velocity = motion("fixed_last_velocity", "m/s", f.fixed_last, "fixed_last");
+    f.fixed_first_angular_velocity =
+        motion("fixed_first_angular_velocity", "rad/s", f.fixed_first, "fixed_first");
+    f.fixed_last_angular_velocity =
+        motion("fixed_last_angular_velocity", "rad/s", f.fixed_last, "fixed_last");
     f.velocity = in.vec3(t, path, "velocity", "m/s").value_or(Vec3::Zero());
     f.placement = read_placement(in, t, path);
     f.copies = read_copies(in, t, path);

@@ -28,7 +28,9 @@ inline constexpr auto material_keys = std::to_array<std::string_view>(
      "coefficientFriction"});
 inline constexpr auto fiber_keys = std::to_array<std::string_view>(
     {"file", "material", "radius", "spacing", "maxDistanceBond", "keep_original_shape", "fit",
-     "fixed_first", "fixed_last", "velocity", "groups", "scale", "rotate", "translate", "copies"});
+     "fixed_first", "fixed_last", "velocity", "groups", "scale", "rotate", "translate", "copies",
+     "fixed_first_velocity", "fixed_last_velocity", "fixed_first_angular_velocity",
+     "fixed_last_angular_velocity"});
 /// Keys of a [fibers.groups.NAME] table: the fiber properties a physical group may override.
 inline constexpr auto group_keys = std::to_array<std::string_view>(
     {"material", "radius", "spacing", "maxDistanceBond", "keep_original_shape", "fit"});
