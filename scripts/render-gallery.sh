@@ -9,7 +9,8 @@
 #   run: --duration 0.2
 #   render: --array strain --time 6e-4 --view iso
 # (run: goes to `fiberdem run`, render: to render.py; without the file the scene runs for its
-# full duration and is rendered with the defaults). Runs go to out/gallery/NAME (or
+# full duration and is rendered with the defaults). `picture: plot` instead draws the picture
+# with the example's own `check.py OUT --plot picture.png` (a curve, not a view). Runs go to out/gallery/NAME (or
 # $GALLERY_OUT/NAME). Needs build/fiberdem (scripts/build.sh) and ParaView (install-deps.sh).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -77,6 +78,13 @@ for name in "${names[@]}"; do
     continue
   fi
   t1=$(date +%s.%N)
+  if [ "$(options "$dir/gallery.args" picture)" = plot ]; then
+    if ! /usr/bin/python3 "$dir/check.py" "$out/$name" --plot "$dir/picture.png" >>"$log" 2>&1; then
+      printf '%-22s %8s %8s %9s  %s\n' "$name" - - - "plot failed: see $log"
+      failed=1
+    fi
+    continue
+  fi
   if ! render "$log" "$out/$name" --out "$dir/picture.png" "${render_args[@]}"; then
     printf '%-22s %8s %8s %9s  %s\n' "$name" - - - "render failed: see $log"
     failed=1

@@ -60,6 +60,13 @@ EXAMPLES = {
     # The pile's full run takes minutes: its free fall, 0.015 s of the 0.3 s.
     "fiber_pile": (["--duration", "0.015"], [
         (r"free fall over (\d+) outputs .* to (\S+) relative", lambda n, err: n >= 4 and err <= 1e-6)]),
+    "tensile_test": ([], [
+        (r"slope (\S+) Pa over \d+ points, Y\* = (\S+) Pa",
+         lambda s, y: abs(y - 5.494505e8) <= 1e3 and abs(s / y - 1) <= 1e-4),
+        (r"broke between strain (\S+) and (\S+)", lambda a, b: a <= 0.1 < b <= 0.1013)]),
+    "torsion_test": ([], [
+        (r"slope (\S+) N m/rad over \d+ points, k_tw / 20 = (\S+) N m/rad",
+         lambda s, k: abs(k - 3.470545e-5) <= 1e-10 and abs(s / k - 1) <= 0.001)]),
     # tests/python/three_point_bending_test.py runs this example's first half and its check.py.
     "three_point_bending": None,
 }
