@@ -29,5 +29,13 @@ target_include_directories(fiberdem_lib PUBLIC ${PROJECT_SOURCE_DIR})
 # Threads are the system's (std::thread), not a library dependency: lib/parallel.cpp runs them.
 find_package(Threads REQUIRED)
 target_link_libraries(fiberdem_lib PUBLIC Eigen3::Eigen Threads::Threads PRIVATE fiberdem_warnings)
+# The loops on OpenMP's threads instead of the library's own team (lib/parallel.cpp), for the
+# comparison in docs/performance.md ("The threads"); off by default.
+option(FIBERDEM_OPENMP "Run the parallel loops on OpenMP (libgomp) instead of lib/parallel's team" OFF)
+if(FIBERDEM_OPENMP)
+  find_package(OpenMP REQUIRED COMPONENTS CXX)
+  target_link_libraries(fiberdem_lib PUBLIC OpenMP::OpenMP_CXX)
+  target_compile_definitions(fiberdem_lib PRIVATE FIBERDEM_OPENMP)
+endif()
 # sqrt need not set errno: lets the compiler vectorise it (lib/simd/lanes.hpp).
 target_compile_options(fiberdem_lib PRIVATE -fno-math-errno)

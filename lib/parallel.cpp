@@ -6,6 +6,10 @@
 #include <chrono>
 #include <thread>
 
+#ifdef FIBERDEM_OPENMP
+#include <omp.h>
+#endif
+
 namespace fiberdem {
 namespace {
 
@@ -292,6 +296,18 @@ void run_ranges(std::size_t count, void (*job)(void*, std::size_t), void* contex
         for (std::size_t k = 0; k < count; ++k) job(context, k);
         return;
     }
+#ifdef FIBERDEM_OPENMP
+    // OpenMP's region in place of the team, for the comparison: no busy times (the split stays
+    // even), the same bits.
+    (void)t;
+#pragma omp parallel num_threads(static_cast <int>(count))
+    {
+        in_loop = true;
+        job(context, static_cast<std::size_t>(omp_get_thread_num()));
+        in_loop = false;
+    }
+    return;
+#endif
     if (!t.team || t.team->size() != count) {
         t.end_team();
         t.team = std::make_unique<TeamThreads>(count);
