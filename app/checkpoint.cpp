@@ -157,10 +157,10 @@ void write_checkpoint(const std::filesystem::path& path, const CheckpointHeader&
         Writer& w = heads.emplace_back();
         w.string(name);
         w.value(e.element_size);
-        w.value(static_cast<std::uint64_t>(e.bytes.size()));
+        w.value(static_cast<std::uint64_t>(e.size()));
         payload_hash = fnv1a(w.bytes.data(), w.bytes.size(), payload_hash);
-        payload_hash = fnv1a(e.bytes.data(), e.bytes.size(), payload_hash);
-        payload_bytes += w.bytes.size() + e.bytes.size();
+        payload_hash = fnv1a(e.data(), e.size(), payload_hash);
+        payload_bytes += w.bytes.size() + e.size();
     }
     Writer head;
     head.raw(magic, sizeof magic);
@@ -186,7 +186,7 @@ void write_checkpoint(const std::filesystem::path& path, const CheckpointHeader&
     std::size_t k = 0;
     for (const auto& [name, e] : state.entries()) {
         ok = ok && write_all(fd, heads[k].bytes.data(), heads[k].bytes.size()) &&
-             write_all(fd, e.bytes.data(), e.bytes.size());
+             write_all(fd, e.data(), e.size());
         ++k;
     }
     ok = ok && ::fsync(fd) == 0;

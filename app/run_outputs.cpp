@@ -184,7 +184,7 @@ void RunOutputs::write_state(const Simulation& sim) {
 void RunOutputs::write_checkpoint(const Simulation& sim, long last_output_step) {
     // The outputs it counts are on disk first (the output thread may still be writing one).
     output_thread_.wait();
-    StateArchive state = sim.export_state();
+    StateArchive state = sim.export_state_view();  // written at once: no step between
     state.put_value<std::uint64_t>("run.outputs", output_index_);
     state.put_value<std::int64_t>("run.last_output_step", last_output_step);
     CheckpointHeader h = run_.run_header;

@@ -216,19 +216,30 @@ std::vector<char> term_names(const std::vector<std::unique_ptr<ForceTerm>>& term
 
 }  // namespace
 
-StateArchive Simulation::export_state() const {
+StateArchive Simulation::export_state() const { return export_state(false); }
+
+StateArchive Simulation::export_state_view() const { return export_state(true); }
+
+StateArchive Simulation::export_state(bool view) const {
     if (divergence_) throw std::logic_error("Simulation::export_state: the run diverged");
     StateArchive a;
     a.put("simulation.terms", term_names(terms_));
     a.put_value<std::uint64_t>("simulation.steps", steps_);
     a.put_value("simulation.time", time_);
     a.put_value("simulation.dt", dt_);
-    a.put("particles.position", p_.position);
-    a.put("particles.velocity", p_.velocity);
-    a.put("particles.angular_velocity", p_.angular_velocity);
-    a.put("particles.orientation", p_.orientation);
-    a.put("forces.force", ft_.force);
-    a.put("forces.torque", ft_.torque);
+    // The sphere arrays, the largest part: seen in place for a checkpoint written at once.
+    const auto put = [&](const std::string& name, const auto& values) {
+        if (view)
+            a.put_view(name, values);
+        else
+            a.put(name, values);
+    };
+    put("particles.position", p_.position);
+    put("particles.velocity", p_.velocity);
+    put("particles.angular_velocity", p_.angular_velocity);
+    put("particles.orientation", p_.orientation);
+    put("forces.force", ft_.force);
+    put("forces.torque", ft_.torque);
     // The energy balance and the divergence check's references, in one array. A new field of
     // EnergyBalance must join it (and import_state), or a resumed run would lose it.
     static_assert(sizeof(EnergyBalance) == 6 * sizeof(double));

@@ -73,6 +73,10 @@ class Simulation {
     /// histories, list and bond flags, the step count, the energy balance's accumulators and
     /// the divergence check's references. Throws std::logic_error after a divergence.
     StateArchive export_state() const;
+    /// As export_state, but the sphere and force arrays are seen in place (StateArchive::
+    /// put_view), not copied: valid until the next step or import (a checkpoint written at
+    /// once), and without a second copy of the largest arrays in memory.
+    StateArchive export_state_view() const;
     /// Replaces the state with one exported by a Simulation built from the same scene, with the
     /// same dt and terms; the next step() then gives the bits it would have given there. Throws
     /// StateError naming the array that is missing or does not fit.
@@ -111,6 +115,7 @@ class Simulation {
 
   private:
     TermEnergy evaluate_forces(const StepContext& ctx);
+    StateArchive export_state(bool view) const;
     /// The energy balance of the new state.
     void book(const TermEnergy& e, const VelocityVerlet::Motion& motion);
     void check();

@@ -30,10 +30,15 @@ struct IsEigenMatrix<Eigen::Matrix<S, R, C, O, MR, MC>> : std::true_type {};
 
 class StateArchive {
   public:
-    /// One named array: the size of one element [bytes] and the elements' bytes.
+    /// One named array: the size of one element [bytes] and the elements' bytes, held (bytes)
+    /// or, for put_view, seen in the array they belong to (view).
     struct Entry {
         std::uint32_t element_size = 0;
         std::vector<unsigned char> bytes;
+        const unsigned char* view = nullptr;
+        std::size_t view_size = 0;
+        const unsigned char* data() const { return view != nullptr ? view : bytes.data(); }
+        std::size_t size() const { return view != nullptr ? view_size : bytes.size(); }
     };
 
     /// Stores an array of plain values (or of Vec3, Quat, Eigen::Vector3f, as their
@@ -45,6 +50,25 @@ class StateArchive {
         e.bytes.resize(values.size() * sizeof(T));
         for (std::size_t k = 0; k < values.size(); ++k) store(values[k], &e.bytes[k * sizeof(T)]);
     }
+    /// As put, without a copy: the entry sees the array's own bytes, which must neither change
+    /// nor move while the archive is in use (a checkpoint written at once: no step between).
+    /// Their layout is the one put stores (Eigen's coefficients in order, plain values as they
+    /// are).
+    template <class T>
+    void put_view(const std::string& name, const std::vector<T>& values) {
+        if constexpr (std::is_same_v<T, Quat>) {
+            static_assert(sizeof(Quat) == 4 * sizeof(double));
+        } else if constexpr (IsEigenMatrix<T>::value) {
+            static_assert(sizeof(T) == sizeof(typename T::Scalar) * T::SizeAtCompileTime);
+        } else {
+            static_assert(std::is_trivially_copyable_v<T>);
+        }
+        Entry& e = entries_[name];
+        e.element_size = sizeof(T);
+        e.bytes.clear();
+        e.view = values.empty() ? empty_ : reinterpret_cast<const unsigned char*>(values.data());
+        e.view_size = values.size() * sizeof(T);
+    }
     template <class T>
     void put_value(const std::string& name, const T& value) {
         put(name, std::vector<T>{value});
@@ -55,8 +79,8 @@ class StateArchive {
     template <class T>
     std::vector<T> get(const std::string& name) const {
         const Entry& e = entry(name, sizeof(T));
-        std::vector<T> values(e.bytes.size() / sizeof(T));
-        for (std::size_t k = 0; k < values.size(); ++k) load(&e.bytes[k * sizeof(T)], values[k]);
+        std::vector<T> values(e.size() / sizeof(T));
+        for (std::size_t k = 0; k < values.size(); ++k) load(e.data() + k * sizeof(T), values[k]);
         return values;
     }
     /// As get, and the array must have `count` elements (StateError otherwise).
@@ -115,6 +139,8 @@ class StateArchive {
     }
 
     std::map<std::string, Entry> entries_;
+    /// What an empty array's view points to (a view is never null).
+    static inline const unsigned char empty_[1] = {0};
 };
 
 }  // namespace fiberdem

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <catch2/catch.hpp>
+#include <cstring>
 #include <iostream>
 #include <memory>
 #include <vector>
@@ -90,7 +91,8 @@ bool same_bits(const StateArchive& a, const StateArchive& b) {
     for (const auto& [name, e] : a.entries()) {
         const auto it = b.entries().find(name);
         if (it == b.entries().end() || it->second.element_size != e.element_size ||
-            it->second.bytes != e.bytes) {
+            it->second.size() != e.size() ||
+            std::memcmp(it->second.data(), e.data(), e.size()) != 0) {
             UNSCOPED_INFO("state array " << name << " differs");
             return false;
         }
@@ -138,6 +140,12 @@ TEST_CASE(
         resumed.sim->import_state(at_k);
         CHECK(resumed.sim->steps() == k);
         CHECK(same_bits(resumed.sim->export_state(), at_k));
+        // The checkpoint's export sees the sphere arrays in place: the same bytes, no copy.
+        const StateArchive seen = resumed.sim->export_state_view();
+        CHECK(same_bits(seen, at_k));
+        CHECK(seen.entries().at("particles.position").view ==
+              reinterpret_cast<const unsigned char*>(resumed.pile.p.position.data()));
+        CHECK(seen.entries().at("particles.position").bytes.empty());
         resumed.run_to(N);
         CHECK(same_bits(resumed.sim->export_state(), at_n));
         CHECK(resumed.pile.p.position == straight.pile.p.position);
