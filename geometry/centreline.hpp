@@ -36,8 +36,13 @@ std::size_t length_fit_chords(const std::string& label, double L, double s_0, bo
 struct Centreline {
     std::vector<Vec3> points;      ///< polyline vertices [m], consecutive duplicates removed
     std::vector<Vec3> velocities;  ///< empty, or the initial velocity at each vertex [m/s]
-    bool closed = false;           ///< a ring: last sphere bonds to the first
-    std::string label;             ///< where it came from, for messages: "fibers.csv: fiber 3"
+    /// Empty, or the initial angular velocity at each vertex [rad/s] (world frame).
+    std::vector<Vec3> angular_velocities;
+    std::vector<double> radii;           ///< empty, or the sphere radius at each vertex [m], > 0
+    std::vector<std::string> materials;  ///< empty, or a material name at each vertex
+    std::vector<std::size_t> lines;      ///< empty, or the file line of each vertex (messages)
+    bool closed = false;                 ///< a ring: last sphere bonds to the first
+    std::string label;  ///< where it came from, for messages: "fibers.csv: fiber 3"
 
     /// Length along the polyline [m] (including the closing segment of a ring).
     double length() const;

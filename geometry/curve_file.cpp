@@ -71,6 +71,15 @@ double parse_number(std::string_view field, const std::filesystem::path& file, s
     return value;
 }
 
+/// The optional per-vertex values of one CSV row.
+struct VertexData {
+    std::optional<Vec3> v;      ///< velocity [m/s]
+    std::optional<Vec3> omega;  ///< angular velocity [rad/s]
+    std::optional<double> r;    ///< radius [m]
+    std::optional<std::string> material;
+    std::size_t line = 0;
+};
+
 /// The fiber being read: its vertices so far and the line of its first vertex.
 struct FiberReader {
     Centreline curve;
@@ -79,11 +88,15 @@ struct FiberReader {
 
     bool empty() const { return curve.points.empty(); }
 
-    void add(const Vec3& x, const std::optional<Vec3>& v) {
+    void add(const Vec3& x, const VertexData& d) {
         // Exact duplicates only: they give zero-length segments (no tangent) and nothing else.
         if (!curve.points.empty() && curve.points.back() == x) return;
         curve.points.push_back(x);
-        if (v) curve.velocities.push_back(*v);
+        if (d.v) curve.velocities.push_back(*d.v);
+        if (d.omega) curve.angular_velocities.push_back(*d.omega);
+        if (d.r) curve.radii.push_back(*d.r);
+        if (d.material) curve.materials.push_back(*d.material);
+        curve.lines.push_back(d.line);
     }
 
     /// Moves the finished fiber into `fibers`, after checking it has two distinct points.
@@ -143,10 +156,12 @@ std::vector<Centreline> read_text(const std::filesystem::path& file) {
             fiber.first_line = line;
             fiber.name = std::to_string(fibers.size() + 1);
         }
+        VertexData d;
+        d.line = line;
         fiber.add(Vec3(parse_number(fields[0], file, line, "coordinate"),
                        parse_number(fields[1], file, line, "coordinate"),
                        parse_number(fields[2], file, line, "coordinate")),
-                  std::nullopt);
+                  d);
     }
     check_read(in, file);
     fiber.finish(file, fibers);
@@ -159,21 +174,26 @@ std::vector<Centreline> read_text(const std::filesystem::path& file) {
 /// Column positions of a CSV header.
 struct CsvColumns {
     std::size_t count = 0;
-    std::size_t fiber = 0, x = 0, y = 0, z = 0;
-    std::optional<std::size_t> vx, vy, vz;
+    std::optional<std::size_t> fiber;
+    std::size_t x = 0, y = 0, z = 0;
+    std::optional<std::size_t> vx, vy, vz, wx, wy, wz, radius, material;
 };
 
+/// The header of a curve file (with_fiber: the fiber column is required) or of a sphere file
+/// (without one).
 CsvColumns parse_csv_header(std::string_view header, const std::filesystem::path& file,
-                            std::size_t line) {
+                            std::size_t line, bool with_fiber) {
     const auto fields = split_csv(header);
-    const char* names[] = {"fiber", "x", "y", "z", "vx", "vy", "vz"};
-    std::optional<std::size_t> index[7];
+    constexpr std::size_t n_names = 12;
+    const char* names[n_names] = {"fiber", "x",  "y",  "z",  "vx",     "vy",
+                                  "vz",    "wx", "wy", "wz", "radius", "material"};
+    std::optional<std::size_t> index[n_names];
     for (std::size_t i = 0; i < fields.size(); ++i) {
         std::string name(fields[i]);
         std::transform(name.begin(), name.end(), name.begin(),
                        [](unsigned char c) { return std::tolower(c); });
-        for (std::size_t k = 0; k < 7; ++k) {
-            if (name != names[k]) continue;
+        for (std::size_t k = 0; k < n_names; ++k) {
+            if (name != names[k] || (k == 0 && !with_fiber)) continue;
             if (index[k]) {
                 throw GeometryError(at(file, line) + ": column '" + name + "' appears twice");
             }
@@ -182,36 +202,68 @@ CsvColumns parse_csv_header(std::string_view header, const std::filesystem::path
         // Other columns are ignored, so files written by other tools can carry extra data.
     }
     std::string missing;
-    for (std::size_t k = 0; k < 4; ++k) {
+    for (std::size_t k = with_fiber ? 0 : 1; k < 4; ++k) {
         if (index[k]) continue;
         if (!missing.empty()) missing += ',';
         missing += names[k];
     }
     const int velocity_columns = !!index[4] + !!index[5] + !!index[6];
-    if (!missing.empty() || velocity_columns % 3 != 0) {
+    const int spin_columns = !!index[7] + !!index[8] + !!index[9];
+    if (!missing.empty() || velocity_columns % 3 != 0 || spin_columns % 3 != 0) {
+        const std::string partial = velocity_columns % 3 != 0 ? "vx,vy,vz" : "wx,wy,wz";
         throw GeometryError(
-            at(file, line) +
-            ": the header must name the columns fiber,x,y,z and optionally "
-            "all of vx,vy,vz; found '" +
+            at(file, line) + ": the header must name the columns " +
+            (with_fiber ? "fiber,x,y,z" : "x,y,z") +
+            " and optionally all of vx,vy,vz, all of wx,wy,wz, radius and material; found '" +
             std::string(header) + "'" +
-            (missing.empty() ? " (only some of vx,vy,vz)" : " (missing " + missing + ")"));
+            (missing.empty() ? " (only some of " + partial + ")" : " (missing " + missing + ")"));
     }
-    return {fields.size(), *index[0], *index[1], *index[2],
-            *index[3],     index[4],  index[5],  index[6]};
+    return {fields.size(), index[0], *index[1], *index[2], *index[3], index[4], index[5],
+            index[6],      index[7], index[8],  index[9],  index[10], index[11]};
 }
 
-std::vector<Centreline> read_csv(const std::filesystem::path& file) {
+/// The optional values of one CSV row, checked: a radius must be positive, a material named.
+VertexData parse_vertex_data(const std::vector<std::string_view>& fields, const CsvColumns& c,
+                             const std::filesystem::path& file, std::size_t line) {
+    const auto number = [&](std::size_t column, const char* what) {
+        return parse_number(fields[column], file, line, what);
+    };
+    VertexData d;
+    d.line = line;
+    if (c.vx)
+        d.v = Vec3(number(*c.vx, "velocity"), number(*c.vy, "velocity"), number(*c.vz, "velocity"));
+    if (c.wx)
+        d.omega = Vec3(number(*c.wx, "angular velocity"), number(*c.wy, "angular velocity"),
+                       number(*c.wz, "angular velocity"));
+    if (c.radius) {
+        d.r = number(*c.radius, "radius");
+        if (!(*d.r > 0.0)) {
+            throw GeometryError(at(file, line) + ": radius " + std::string(fields[*c.radius]) +
+                                " m must be positive");
+        }
+    }
+    if (c.material) {
+        d.material = std::string(fields[*c.material]);
+        if (d.material->empty()) {
+            throw GeometryError(at(file, line) +
+                                ": the material value is empty; give a material name");
+        }
+    }
+    return d;
+}
+
+/// The rows of a CSV file after its header; `row` sees each split row and its line.
+template <class Row>
+std::optional<CsvColumns> read_csv_rows(const std::filesystem::path& file, bool with_fiber,
+                                        Row row) {
     std::ifstream in = open_curve_file(file);
-    std::vector<Centreline> fibers;
     std::optional<CsvColumns> columns;
-    std::set<std::string> finished_names;
-    FiberReader fiber;
     std::string raw;
     for (std::size_t line = 1; std::getline(in, raw); ++line) {
         const std::string_view text = trim(raw);
         if (text.empty() || text.front() == '#') continue;
         if (!columns) {
-            columns = parse_csv_header(text, file, line);
+            columns = parse_csv_header(text, file, line, with_fiber);
             continue;
         }
         const auto fields = split_csv(text);
@@ -220,7 +272,29 @@ std::vector<Centreline> read_csv(const std::filesystem::path& file) {
                                 " comma-separated values as in the header, found " +
                                 std::to_string(fields.size()));
         }
-        const std::string name(fields[columns->fiber]);
+        row(fields, *columns, line);
+    }
+    check_read(in, file);
+    if (!columns) {
+        throw GeometryError(file.string() + ": empty file; expected a header naming the columns " +
+                            (with_fiber ? "fiber,x,y,z" : "x,y,z"));
+    }
+    return columns;
+}
+
+Vec3 parse_position(const std::vector<std::string_view>& fields, const CsvColumns& c,
+                    const std::filesystem::path& file, std::size_t line) {
+    return Vec3(parse_number(fields[c.x], file, line, "coordinate"),
+                parse_number(fields[c.y], file, line, "coordinate"),
+                parse_number(fields[c.z], file, line, "coordinate"));
+}
+
+std::vector<Centreline> read_csv(const std::filesystem::path& file) {
+    std::vector<Centreline> fibers;
+    std::set<std::string> finished_names;
+    FiberReader fiber;
+    read_csv_rows(file, true, [&](const auto& fields, const CsvColumns& columns, std::size_t line) {
+        const std::string name(fields[*columns.fiber]);
         if (name.empty()) throw GeometryError(at(file, line) + ": the fiber value is empty");
         if (fiber.empty() || name != fiber.name) {
             fiber.finish(file, fibers);
@@ -233,24 +307,10 @@ std::vector<Centreline> read_csv(const std::filesystem::path& file) {
             fiber.first_line = line;
             fiber.name = name;
         }
-        const auto number = [&](std::size_t column, const char* what) {
-            return parse_number(fields[column], file, line, what);
-        };
-        const Vec3 x(number(columns->x, "coordinate"), number(columns->y, "coordinate"),
-                     number(columns->z, "coordinate"));
-        std::optional<Vec3> v;
-        if (columns->vx) {
-            v = Vec3(number(*columns->vx, "velocity"), number(*columns->vy, "velocity"),
-                     number(*columns->vz, "velocity"));
-        }
-        fiber.add(x, v);
-    }
-    check_read(in, file);
+        const Vec3 x = parse_position(fields, columns, file, line);
+        fiber.add(x, parse_vertex_data(fields, columns, file, line));
+    });
     fiber.finish(file, fibers);
-    if (!columns) {
-        throw GeometryError(file.string() +
-                            ": empty file; expected a header naming the columns fiber,x,y,z");
-    }
     if (fibers.empty()) throw GeometryError(file.string() + ": no points found after the header");
     return fibers;
 }
@@ -262,6 +322,21 @@ std::vector<Centreline> read_curve_file(const std::filesystem::path& file) {
     std::transform(extension.begin(), extension.end(), extension.begin(),
                    [](unsigned char c) { return std::tolower(c); });
     return extension == ".csv" ? read_csv(file) : read_text(file);
+}
+
+std::vector<LooseSphere> read_sphere_file(const std::filesystem::path& file) {
+    std::vector<LooseSphere> spheres;
+    read_csv_rows(
+        file, false, [&](const auto& fields, const CsvColumns& columns, std::size_t line) {
+            const VertexData d = parse_vertex_data(fields, columns, file, line);
+            spheres.push_back(LooseSphere{parse_position(fields, columns, file, line),
+                                          d.v.value_or(Vec3::Zero()),
+                                          d.omega.value_or(Vec3::Zero()), d.r, d.material, line});
+        });
+    if (spheres.empty()) {
+        throw GeometryError(file.string() + ": no spheres found after the header");
+    }
+    return spheres;
 }
 
 }  // namespace fiberdem::geometry

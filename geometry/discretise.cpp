@@ -1,11 +1,14 @@
 #include "geometry/discretise.hpp"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <limits>
 #include <optional>
 #include <sstream>
 #include <string>
+
+#include "geometry/overlap.hpp"
 
 namespace fiberdem::geometry {
 namespace {
@@ -62,11 +65,57 @@ class Polyline {
         return double(p.k / n_segments_) * length() + (1.0 - p.u) * arc_[k] + p.u * arc_[k + 1];
     }
 
-    /// Velocity at p [m/s], linear along the segment.
-    Vec3 velocity(const Position& p) const {
+    /// A per-vertex value at p (velocity, angular velocity, radius), linear along the segment.
+    template <class T>
+    T interpolate(const std::vector<T>& values, const Position& p) const {
         const std::size_t i = p.k % n_segments_;
         const std::size_t j = (i + 1) % curve_.points.size();
-        return (1.0 - p.u) * curve_.velocities[i] + p.u * curve_.velocities[j];
+        return (1.0 - p.u) * values[i] + p.u * values[j];
+    }
+
+    /// The vertex nearest to p in arc length (u is linear in it); the earlier one at a tie.
+    std::size_t nearest_vertex(const Position& p) const {
+        const std::size_t i = p.k % n_segments_;
+        return p.u > 0.5 ? (i + 1) % curve_.points.size() : i;
+    }
+
+    /// Where the sphere around `from` (radius r_from [m]) first touches the sphere of the
+    /// curve's own radius (`radius` at the vertices, linear along each segment) beyond `from`:
+    /// |x - from.x| = r_from + r(x). Nullopt at the curve end. The radius changes along a
+    /// segment by less than its length (checked by the caller), so the squared gap is a convex
+    /// quadratic on each segment and its first sign change is the larger root.
+    std::optional<Position> next_touching(const Position& from, double r_from,
+                                          const std::vector<double>& radius) const {
+        for (std::size_t k = from.k; k < n_segments_; ++k) {
+            const Vec3& a = start(k);
+            const Vec3& b = end(k);
+            const Vec3 d = b - a;
+            const double dd = d.squaredNorm();
+            const double r_a = radius[k], r_b = radius[k + 1];
+            const double touch_end = r_from + r_b;
+            const double r_end = (b - from.x).norm();
+            if (std::abs(r_end - touch_end) <=
+                std::max(vertex_tolerance * touch_end, coordinate_rounding * largest_)) {
+                return Position{k, 1.0, b};
+            }
+            if (dd == 0.0 || r_end <= touch_end) continue;  // no exit on this segment
+            // h(w) = |o + w d - x|^2 - (r_from + r_o + w dr)^2 from the search origin o.
+            const bool current = k == from.k;
+            const Vec3 o = current ? from.x : a;
+            const double u_o = current ? from.u : 0.0;
+            const double dr = r_b - r_a;
+            const double R = r_from + ((1.0 - u_o) * r_a + u_o * r_b);
+            const Vec3 rel = o - from.x;
+            const double A = (std::sqrt(dd) - dr) * (std::sqrt(dd) + dr);
+            const double B = rel.dot(d) - R * dr;
+            const double C = (rel.norm() - R) * (rel.norm() + R);
+            const double root = std::sqrt(std::max(0.0, B * B - A * C));
+            const double w = B >= 0.0 ? -C / (B + root) : (root - B) / A;
+            const double u = u_o + std::max(w, 0.0);  // w < 0 only by round-off
+            if (u < 1.0) return Position{k, u, a + u * d};
+            return Position{k, 1.0, b};
+        }
+        return std::nullopt;
     }
 
     /// Where the sphere of radius s [m] around `from` first cuts the polyline beyond `from`.
@@ -181,6 +230,58 @@ double fit_spacing(const Polyline& line, std::size_t m, double s_0, const std::s
     return s;
 }
 
+/// "file:line: fiber n (line m)" from the curve's label "file: fiber n (line m)".
+std::string line_where(const Centreline& curve, std::size_t line) {
+    const auto colon = curve.label.find(": fiber");
+    if (colon == std::string::npos) return curve.label + ": line " + std::to_string(line);
+    return curve.label.substr(0, colon) + ":" + std::to_string(line) + curve.label.substr(colon);
+}
+
+/// Where vertex k is: its line, or the curve's label when the curve has no lines.
+std::string vertex_where(const Centreline& curve, std::size_t k) {
+    return curve.lines.empty() ? curve.label : line_where(curve, curve.lines[k]);
+}
+
+/// The per-centre values of the chain at the positions on the polyline.
+void fill_chain(const Polyline& line, const Centreline& curve, const std::vector<Position>& centres,
+                SphereChain& chain) {
+    for (const Position& p : centres) {
+        chain.centres.push_back(p.x);
+        if (!curve.velocities.empty())
+            chain.velocities.push_back(line.interpolate(curve.velocities, p));
+        if (!curve.angular_velocities.empty())
+            chain.angular_velocities.push_back(line.interpolate(curve.angular_velocities, p));
+        if (!curve.radii.empty()) chain.radii.push_back(line.interpolate(curve.radii, p));
+        const std::size_t v = line.nearest_vertex(p);
+        if (!curve.materials.empty()) chain.materials.push_back(curve.materials[v]);
+        if (!curve.lines.empty()) chain.lines.push_back(curve.lines[v]);
+    }
+    chain.frames = rotation_minimising_frames(chain.centres, curve.closed);
+}
+
+/// Throws when two spheres of the chain that are not neighbours overlap (by more than 1e-9 of
+/// their radii), naming the line nearest the second sphere and the radii.
+void check_no_self_overlap(const Centreline& curve, const SphereChain& chain,
+                           const std::string& how) {
+    const std::size_t n = chain.centres.size();
+    std::vector<std::int32_t> fiber(n, 0), index(n);
+    for (std::size_t k = 0; k < n; ++k) index[k] = static_cast<std::int32_t>(k);
+    std::vector<std::pair<std::size_t, std::size_t>> ring;
+    if (chain.closed) ring.emplace_back(0, n - 1);
+    const auto o = find_first_overlap(chain.centres, chain.radii, fiber, index, 1e-9, ring);
+    if (!o) return;
+    std::ostringstream message;
+    message.precision(6);
+    message << (chain.lines.empty() ? curve.label : line_where(curve, chain.lines[o->b]))
+            << ": radius " << chain.radii[o->b] << " m" << how << ": spheres " << o->a << " and "
+            << o->b << " (radius " << chain.radii[o->a] << " m and " << chain.radii[o->b]
+            << " m, not neighbours) are " << o->distance << " m apart, less than "
+            << o->contact_distance
+            << " m: the curve bends too sharply for this radius (reduce the radius or smooth "
+               "the curve)";
+    throw GeometryError(message.str());
+}
+
 }  // namespace
 
 SphereChain discretise(const Centreline& curve, double s_0, Fit fit) {
@@ -220,11 +321,60 @@ SphereChain discretise(const Centreline& curve, double s_0, Fit fit) {
     chain.closed = curve.closed;
     chain.spacing = s;
     chain.dropped_length = fit == Fit::length ? 0.0 : L - line.arc(centres.back());
-    for (const Position& p : centres) {
-        chain.centres.push_back(p.x);
-        if (!curve.velocities.empty()) chain.velocities.push_back(line.velocity(p));
+    fill_chain(line, curve, centres, chain);
+    if (!curve.radii.empty()) check_no_self_overlap(curve, chain, "");
+    return chain;
+}
+
+SphereChain discretise_touching(const Centreline& curve, double radius) {
+    if (curve.points.size() < 2) {
+        throw GeometryError(curve.label + ": a centreline needs at least two points");
     }
-    chain.frames = rotation_minimising_frames(chain.centres, curve.closed);
+    assert(!curve.closed);
+    const std::vector<double> radii =
+        curve.radii.empty() ? std::vector<double>(curve.points.size(), radius) : curve.radii;
+    assert(radii.size() == curve.points.size());
+    for (std::size_t k = 0; k + 1 < curve.points.size(); ++k) {
+        const double length = (curve.points[k + 1] - curve.points[k]).norm();
+        if (std::abs(radii[k + 1] - radii[k]) >= length) {
+            std::ostringstream message;
+            message.precision(6);
+            message << vertex_where(curve, k + 1) << ": radius " << radii[k + 1]
+                    << " m differs from the previous vertex's " << radii[k] << " m by more than "
+                    << "the segment's length " << length
+                    << " m: with spacing = \"touching\" a sphere would swallow its neighbour "
+                       "(the radius may change by less than the arc length)";
+            throw GeometryError(message.str());
+        }
+    }
+    if (!(radii[0] > 0.0) || !std::isfinite(radii[0])) {
+        throw GeometryError(curve.label + ": radius " + std::to_string(radii[0]) +
+                            " m must be a positive number");
+    }
+    const Polyline line(curve);
+    std::vector<Position> centres{Position{0, 0.0, line.start(0)}};
+    double r = radii[0];
+    while (auto cut = line.next_touching(centres.back(), r, radii)) {
+        centres.push_back(*cut);
+        r = line.interpolate(radii, *cut);
+    }
+    if (centres.size() < 2) {
+        std::ostringstream message;
+        message.precision(6);
+        message << curve.label << ": curve length " << line.length() << " m holds no second "
+                << "sphere touching the first (radius " << radii[0] << " m)";
+        throw GeometryError(message.str());
+    }
+    SphereChain chain;
+    chain.closed = false;
+    chain.dropped_length = line.length() - line.arc(centres.back());
+    fill_chain(line, curve, centres, chain);
+    if (chain.radii.empty()) chain.radii.assign(chain.centres.size(), radius);
+    double chords = 0.0;
+    for (std::size_t k = 1; k < chain.centres.size(); ++k)
+        chords += (chain.centres[k] - chain.centres[k - 1]).norm();
+    chain.spacing = chords / double(chain.centres.size() - 1);
+    check_no_self_overlap(curve, chain, " with spacing = \"touching\"");
     return chain;
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 // Discretisation of a centreline into a chain of sphere centres with chord spacing s_0.
 
+#include <string>
 #include <vector>
 
 #include "geometry/centreline.hpp"
@@ -15,6 +16,10 @@ enum class Fit {
 struct SphereChain {
     std::vector<Vec3> centres;     ///< sphere centres [m]
     std::vector<Vec3> velocities;  ///< per centre [m/s], interpolated; empty if the curve has none
+    std::vector<Vec3> angular_velocities;  ///< per centre [rad/s], as velocities
+    std::vector<double> radii;             ///< per centre [m], interpolated; empty: the source's
+    std::vector<std::string> materials;    ///< per centre: the nearest vertex's; empty: none
+    std::vector<std::size_t> lines;        ///< per centre: the nearest vertex's file line
     std::vector<Quat> frames;  ///< rotation-minimising frames, world_from_body, body x = tangent
     bool closed = false;
     double spacing = 0.0;         ///< the chord spacing used [m]
@@ -35,8 +40,21 @@ struct SphereChain {
 ///   whichever is nearer s_0) and the spacing solved so that the m-th centre is the curve end
 ///   (last centre = last vertex exactly) or, for a ring, the first centre again (closing chord
 ///   = spacing to 1e-10 relative). dropped_length = 0. Refused if no such spacing exists.
-/// A ring needs three centres. Velocities are linear along each segment.
+/// A ring needs three centres. Velocities, angular velocities and radii are linear along each
+/// segment (so linear in arc length); a centre takes the material and the line of the vertex
+/// nearest to it in arc length (the earlier one at a tie).
 SphereChain discretise(const Centreline& curve, double s_0, Fit fit = Fit::spacing);
+
+/// spacing = "touching": consecutive centres exactly r_k + r_{k+1} apart (chord, to
+/// round-off), r the radius at each centre, linear in arc length between the vertices' radii
+/// (curve.radii), or `radius` [m] everywhere without them. The first centre is the first
+/// vertex; the walk stops where the next sphere would leave the curve (dropped_length: the rest,
+/// spacing: the mean chord). Open curves only. As in discretise, a vertex within 1e-9 of its
+/// touching distance is taken as the next centre. Throws GeometryError naming the file line and
+/// the radius: a radius that changes along a segment by more than the segment's length (a
+/// sphere would swallow its neighbour); a chain of fewer than two spheres; two spheres that are
+/// not neighbours and overlap (the curve bends too sharply for the radius).
+SphereChain discretise_touching(const Centreline& curve, double radius);
 
 /// Rotation-minimising (double reflection) frames along a chain of centres: body x is the
 /// chord tangent (central difference inside, one-sided at open ends).

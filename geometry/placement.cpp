@@ -44,6 +44,7 @@ std::optional<Quat> rotation_euler(const std::string& sequence, const Vec3& angl
 void apply(const RigidTransform& t, SphereChain& chain) {
     for (Vec3& x : chain.centres) x = t.apply(x);
     for (Vec3& v : chain.velocities) v = t.rotation * v;
+    for (Vec3& w : chain.angular_velocities) w = t.rotation * w;
     for (Quat& q : chain.frames) q = (t.rotation * q).normalized();
 }
 

@@ -43,7 +43,8 @@ Quat rotation_axis_angle(const Vec3& axis, double angle);
 /// already rotated body axis. Returns nullopt for an invalid sequence.
 std::optional<Quat> rotation_euler(const std::string& sequence, const Vec3& angles);
 
-/// Moves a chain rigidly: centres, frames (world_from_body turned with it) and velocities.
+/// Moves a chain rigidly: centres, frames (world_from_body turned with it), velocities and
+/// angular velocities.
 void apply(const RigidTransform& t, SphereChain& chain);
 /// Moves a mesh: every vertex. A placement keeps the winding (scale > 0).
 void apply(const Placement& p, TriangleMesh& mesh);

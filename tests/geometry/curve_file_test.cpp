@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <array>
 #include <catch2/catch.hpp>
 #include <fstream>
 #include <string>
@@ -169,5 +170,88 @@ TEST_CASE("curve file: a missing, a directory or an unreadable file is refused")
     } else {
         CHECK_THROWS_WITH(read_curve_file(locked),
                           Contains("cannot read '" + locked.string() + "'"));
+    }
+}
+
+TEST_CASE("curve file: radius, spin and material columns are read per vertex") {
+    const TempDir dir;
+    const auto file = dir.write("tapered.csv",
+                                "fiber,x,y,z,radius,wz,wx,wy,Material\n"
+                                "1,0,0,0,0.002,3,1,2,glass\n"
+                                "1,1,0,0,0.001,6,4,5,steel\n");
+    const auto fibers = read_curve_file(file);
+    REQUIRE(fibers.size() == 1);
+    CHECK(fibers[0].radii == std::vector<double>{0.002, 0.001});
+    CHECK(fibers[0].angular_velocities == std::vector<Vec3>{{1, 2, 3}, {4, 5, 6}});
+    CHECK(fibers[0].materials == std::vector<std::string>{"glass", "steel"});
+    CHECK(fibers[0].lines == std::vector<std::size_t>{2, 3});
+    CHECK(fibers[0].velocities.empty());
+}
+
+TEST_CASE("curve file: bad radius, spin and material values name the file, line and value") {
+    struct Case {
+        const char* name;
+        const char* text;
+        std::vector<std::string> fragments;
+    };
+    const std::vector<Case> cases = {
+        {"negative.csv",
+         "fiber,x,y,z,radius\n1,0,0,0,0.1\n1,1,0,0,-0.002\n",
+         {":3:", "radius -0.002 m must be positive"}},
+        {"zero.csv", "fiber,x,y,z,radius\n1,0,0,0,0\n", {":2:", "radius 0 m must be positive"}},
+        {"word.csv",
+         "fiber,x,y,z,radius\n1,0,0,0,thick\n",
+         {":2:", "radius 'thick' is not a number"}},
+        {"nan_w.csv",
+         "fiber,x,y,z,wx,wy,wz\n1,0,0,0,0,nan,0\n",
+         {":2:", "angular velocity 'nan' is not a finite number"}},
+        {"partial_w.csv", "fiber,x,y,z,wx,wz\n", {":1:", "only some of wx,wy,wz"}},
+        {"material.csv", "fiber,x,y,z,material\n1,0,0,0,\n", {":2:", "material value is empty"}},
+        {"twice.csv", "fiber,x,y,z,radius,RADIUS\n", {":1:", "column 'radius' appears twice"}},
+    };
+    const TempDir dir;
+    for (const auto& c : cases) {
+        INFO(c.name);
+        const auto file = dir.write(c.name, c.text);
+        CHECK_THROWS_AS(read_curve_file(file), GeometryError);
+        // "file:line:" then the value and what is wrong.
+        CHECK_THROWS_WITH(read_curve_file(file),
+                          Contains(file.string() + c.fragments[0]) && Contains(c.fragments[1]));
+    }
+}
+
+TEST_CASE("sphere file: one sphere a row, optional columns default to nothing") {
+    const TempDir dir;
+    const auto file = dir.write("bed.csv",
+                                "x,y,z,radius,vx,vy,vz,wx,wy,wz,material\n"
+                                "0,0,1,0.002,1,2,3,4,5,6,glass\n"
+                                "# a comment\n"
+                                "1,0,1,0.003,0,0,0,0,0,0,steel\n");
+    const auto spheres = read_sphere_file(file);
+    REQUIRE(spheres.size() == 2);
+    CHECK(spheres[0].x == Vec3(0, 0, 1));
+    CHECK(spheres[0].v == Vec3(1, 2, 3));
+    CHECK(spheres[0].omega == Vec3(4, 5, 6));
+    CHECK(spheres[0].radius == 0.002);
+    CHECK(spheres[0].material == "glass");
+    CHECK(spheres[1].line == 4);
+    const auto plain = read_sphere_file(dir.write("plain.csv", "z,y,x\n3,2,1\n"));
+    REQUIRE(plain.size() == 1);
+    CHECK(plain[0].x == Vec3(1, 2, 3));
+    CHECK(plain[0].v == Vec3::Zero());
+    CHECK(plain[0].omega == Vec3::Zero());
+    CHECK_FALSE(plain[0].radius);
+    CHECK_FALSE(plain[0].material);
+
+    for (const auto& [name, text, fragment] : std::vector<std::array<std::string, 3>>{
+             {"empty.csv", "", "empty file; expected a header naming the columns x,y,z"},
+             {"header.csv", "x,y,z\n", "no spheres found"},
+             {"missing.csv", "x,y,radius\n", ":1: the header must name the columns x,y,z"},
+             {"negative.csv", "x,y,z,radius\n0,0,0,-1\n", ":2: radius -1 m must be positive"},
+             {"word.csv", "x,y,z\n0,a,0\n", ":2: coordinate 'a' is not a number"},
+         }) {
+        INFO(name);
+        const auto bad = dir.write(name, text);
+        CHECK_THROWS_WITH(read_sphere_file(bad), Contains(bad.string()) && Contains(fragment));
     }
 }

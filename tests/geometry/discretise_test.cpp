@@ -307,3 +307,120 @@ TEST_CASE("rotation-minimising frames: on a planar curve the plane normal is fix
         }
     }
 }
+
+TEST_CASE("discretise: radii and angular velocities are linear in arc length") {
+    // r(a) = 0.01 + 0.02 a [m] and omega(a) = (0, 0, 3a) [rad/s], a the arc length [m].
+    Centreline curve = curve_of({{0, 0, 0}, {1, 0, 0}, {1, 1, 0}});
+    curve.radii = {0.01, 0.03, 0.05};
+    curve.angular_velocities = {{0, 0, 0}, {0, 0, 3}, {0, 0, 6}};
+    const SphereChain chain = discretise(curve, 0.3);
+    REQUIRE(chain.centres.size() == 7);
+    REQUIRE(chain.radii.size() == chain.centres.size());
+    REQUIRE(chain.angular_velocities.size() == chain.centres.size());
+    for (std::size_t k = 0; k < chain.centres.size(); ++k) {
+        INFO("centre " << k);
+        const double a = project(chain.centres[k], curve.points, false).second;
+        CHECK(std::abs(chain.radii[k] - (0.01 + 0.02 * a)) < round_off);
+        CHECK((chain.angular_velocities[k] - Vec3(0, 0, 3 * a)).norm() < round_off);
+    }
+    CHECK(chain.velocities.empty());
+    CHECK(chain.materials.empty());
+}
+
+TEST_CASE("discretise: a centre takes the material and line of the vertex nearest in arc length") {
+    Centreline curve = curve_of({{0, 0, 0}, {1, 0, 0}, {2, 0, 0}});
+    curve.materials = {"glass", "steel", "wood"};
+    curve.lines = {2, 3, 4};
+    const SphereChain chain = discretise(curve, 0.25);
+    REQUIRE(chain.centres.size() == 9);  // x = 0, 0.25, ..., 2
+    const std::vector<std::string> expected = {"glass", "glass", "glass", "steel", "steel",
+                                               "steel", "steel", "wood",  "wood"};
+    CHECK(chain.materials == expected);  // x = 0.5 is a tie: the earlier vertex
+    CHECK(chain.lines == std::vector<std::size_t>{2, 2, 2, 3, 3, 3, 3, 4, 4});
+}
+
+TEST_CASE("discretise touching: on a straight taper each chord is r_k + r_{k+1}") {
+    // r(x) = 0.01 + 0.04 x [m] on [0, 1]. From x_k, the next centre solves
+    // x_{k+1} = x_k + r_k + r(x_{k+1}), so r_{k+1} = (0.01 + 0.04 (x_k + r_k)) / (1 - 0.04).
+    Centreline curve = curve_of({{0, 0, 0}, {1, 0, 0}});
+    curve.radii = {0.01, 0.05};
+    const SphereChain chain = discretise_touching(curve, 0.0);
+    std::vector<double> x{0.0}, r{0.01};
+    while (true) {
+        const double r_next = (0.01 + 0.04 * (x.back() + r.back())) / (1.0 - 0.04);
+        const double x_next = x.back() + r.back() + r_next;
+        if (x_next > 1.0) break;
+        x.push_back(x_next);
+        r.push_back(r_next);
+    }
+    REQUIRE(chain.centres.size() == x.size());
+    REQUIRE(chain.radii.size() == x.size());
+    for (std::size_t k = 0; k < x.size(); ++k) {
+        INFO("centre " << k);
+        CHECK((chain.centres[k] - Vec3(x[k], 0, 0)).norm() < round_off);
+        CHECK(std::abs(chain.radii[k] - r[k]) < round_off);
+        if (k > 0) {
+            CHECK(std::abs((chain.centres[k] - chain.centres[k - 1]).norm() -
+                           (chain.radii[k] + chain.radii[k - 1])) < round_off);
+        }
+    }
+    CHECK(std::abs(chain.dropped_length - (1.0 - x.back())) < round_off);
+}
+
+TEST_CASE("discretise touching: on a tapered arc chords are r_k + r_{k+1} and radii r(arc)") {
+    // 200 segments of a quarter circle of radius 1 m; r from 0.02 m to 0.005 m, linear in arc.
+    Centreline curve = curve_of(arc(200, 1.0, pi / 2));
+    const double L = curve.length();
+    double a = 0.0;
+    for (std::size_t k = 0; k < curve.points.size(); ++k) {
+        if (k > 0) a += (curve.points[k] - curve.points[k - 1]).norm();
+        curve.radii.push_back(0.02 + (0.005 - 0.02) * a / L);
+    }
+    const SphereChain chain = discretise_touching(curve, 0.0);
+    REQUIRE(chain.centres.size() > 40);
+    for (std::size_t k = 0; k < chain.centres.size(); ++k) {
+        INFO("centre " << k);
+        const auto [distance, arc_k] = project(chain.centres[k], curve.points, false);
+        CHECK(distance < round_off);
+        CHECK(std::abs(chain.radii[k] - (0.02 + (0.005 - 0.02) * arc_k / L)) < round_off);
+        if (k > 0) {
+            const double chord = (chain.centres[k] - chain.centres[k - 1]).norm();
+            CHECK(std::abs(chord - (chain.radii[k] + chain.radii[k - 1])) <
+                  round_off * chain.radii[k]);
+        }
+    }
+    // The next sphere would not fit: the rest of the curve is shorter than the next chord.
+    CHECK(chain.dropped_length < 2.0 * chain.radii.back() + 1e-9);
+}
+
+TEST_CASE("discretise touching: a constant radius is the walk at s_0 = 2r") {
+    const Centreline curve = curve_of(arc(50, 0.2, 2.0));
+    const SphereChain touching = discretise_touching(curve, 0.004);
+    const SphereChain plain = discretise(curve, 0.008);
+    REQUIRE(touching.centres.size() == plain.centres.size());
+    for (std::size_t k = 0; k < plain.centres.size(); ++k)
+        CHECK((touching.centres[k] - plain.centres[k]).norm() < round_off);
+    CHECK(touching.radii == std::vector<double>(plain.centres.size(), 0.004));
+}
+
+TEST_CASE("discretise touching: bad radii are refused with the line and the value") {
+    Centreline steep = curve_of({{0, 0, 0}, {0.1, 0, 0}, {0.2, 0, 0}});
+    steep.radii = {0.01, 0.02, 0.15};
+    steep.lines = {2, 3, 4};
+    CHECK_THROWS_WITH(discretise_touching(steep, 0.0), Contains("test.txt:4: fiber 1") &&
+                                                           Contains("radius 0.15 m") &&
+                                                           Contains("swallow"));
+
+    // A hairpin: the spheres on the way back overlap those on the way out.
+    Centreline hairpin = curve_of({{0, 0, 0}, {1, 0, 0}, {1, 0.05, 0}, {0, 0.05, 0}});
+    hairpin.radii = {0.04, 0.04, 0.04, 0.04};
+    hairpin.lines = {2, 3, 4, 5};
+    CHECK_THROWS_AS(discretise_touching(hairpin, 0.0), GeometryError);
+    CHECK_THROWS_WITH(discretise_touching(hairpin, 0.0),
+                      Contains("test.txt:") &&
+                          Contains("radius 0.04 m with spacing = \"touching\"") &&
+                          Contains("not neighbours") && Contains("bends too sharply"));
+
+    Centreline tiny = curve_of({{0, 0, 0}, {0.01, 0, 0}});
+    CHECK_THROWS_WITH(discretise_touching(tiny, 0.01), Contains("no second sphere"));
+}
