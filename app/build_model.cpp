@@ -8,6 +8,7 @@
 
 #include "app/fiber_source.hpp"
 #include "app/run_limits.hpp"
+#include "geometry/curve_file.hpp"
 #include "geometry/mesh_file.hpp"
 #include "geometry/mesh_query.hpp"
 #include "geometry/overlap.hpp"
@@ -34,28 +35,102 @@ std::string count_text(double n) {
     return s.str();
 }
 
-// Adds one discretised chain as spheres of the group's radius and material; returns its record.
+/// The material index of each name a curve or sphere file gives, or a SceneError naming the
+/// line, the name and the scene's materials.
+int material_of(const Scene& scene, const std::string& where, const std::string& name) {
+    for (std::size_t k = 0; k < scene.materials.size(); ++k)
+        if (scene.materials[k].name == name) return static_cast<int>(k);
+    std::string defined;
+    for (const MaterialSpec& m : scene.materials) defined += (defined.empty() ? "" : ", ") + m.name;
+    throw SceneError(where + ": material '" + name +
+                     "' is not a material of the scene; defined materials: " + defined);
+}
+
+// Adds one discretised chain as spheres of the group's radius and material (or the chain's own,
+// per sphere); returns its record.
 FiberRecord add_chain(Model& m, const geometry::SphereChain& chain, const FiberSpec& spec,
-                      const FiberGroupSpec& group, const MaterialSpec& mat, int fiber_id) {
+                      const FiberGroupSpec& group, const std::vector<int>& materials,
+                      const Scene& scene, int fiber_id) {
     FiberRecord rec;
     rec.first = m.particles.size();
     rec.count = chain.centres.size();
     rec.closed = chain.closed;
     rec.spacing = chain.spacing;
     for (std::size_t k = 0; k < chain.centres.size(); ++k) {
+        const int material = materials.empty() ? group.material : materials[k];
+        const double r = chain.radii.empty() ? group.radius : chain.radii[k];
         const std::size_t i =
-            m.particles.add(chain.centres[k], group.radius, mat.density, fiber_id, group.material);
+            m.particles.add(chain.centres[k], r, scene.materials[std::size_t(material)].density,
+                            fiber_id, material);
         m.particles.orientation[i] = chain.frames[k];
         m.particles.velocity[i] =
             spec.velocity + (chain.velocities.empty() ? Vec3::Zero() : chain.velocities[k]);
+        if (!chain.angular_velocities.empty())
+            m.particles.angular_velocity[i] = chain.angular_velocities[k];
         const bool clamp = static_cast<int>(k) < spec.fixed_first ||
                            static_cast<int>(chain.centres.size() - k) <= spec.fixed_last;
         if (clamp) {
             m.particles.fixed[i] = 1;
             m.particles.velocity[i] = Vec3::Zero();
+            m.particles.angular_velocity[i] = Vec3::Zero();
         }
     }
     return rec;
+}
+
+/// The loose spheres of one [[spheres]] source with their copies (random copies keep off
+/// everything placed before them).
+void add_loose_spheres(const Scene& scene, std::size_t source, double max_spheres,
+                       const std::optional<double>& available, Model& m) {
+    const SphereSpec& spec = scene.spheres[source];
+    const std::string where = scene.file.string() + ": " + spec.key;
+    std::vector<geometry::LooseSphere> rows;
+    try {
+        rows = geometry::read_sphere_file(spec.file);
+    } catch (const geometry::GeometryError& e) {
+        throw SceneError(where + ": " + e.what());
+    }
+    std::vector<Vec3> centres;
+    std::vector<double> radii;
+    std::vector<int> materials;
+    for (const geometry::LooseSphere& row : rows) {
+        const std::string at = spec.file.string() + ":" + std::to_string(row.line);
+        if (!row.radius && !spec.radius) {
+            throw SceneError(where + ": " + at + ": no radius: give radius [m] in the " + spec.key +
+                             " table or a radius column in the file");
+        }
+        centres.push_back(row.x);
+        radii.push_back(row.radius.value_or(spec.radius.value_or(0.0)));
+        materials.push_back(row.material ? material_of(scene, where + ": " + at, *row.material)
+                                         : spec.material);
+    }
+    const double n = static_cast<double>(m.particles.size()) +
+                     static_cast<double>(rows.size()) * copy_count(spec.copies);
+    if (n > max_spheres) {
+        throw SceneError(check_memory(where + ": " + count_text(double(rows.size())) +
+                                          " spheres x " + count_text(copy_count(spec.copies)) +
+                                          " copies",
+                                      estimate_memory(n, 0.0), available)
+                             .value_or(where + ": too many spheres"));
+    }
+    const std::vector<geometry::RigidTransform> copies = copy_transforms(
+        scene, spec.key, spec.copies, centres, radii, m.particles, m.mesh_walls, m.notes);
+    LooseRecord rec;
+    rec.first = m.particles.size();
+    rec.source = static_cast<int>(source);
+    for (const geometry::LooseSphere& row : rows) rec.lines.push_back(row.line);
+    for (const geometry::RigidTransform& t : copies) {
+        for (std::size_t k = 0; k < rows.size(); ++k) {
+            const MaterialSpec& mat = scene.materials[std::size_t(materials[k])];
+            const std::size_t i =
+                m.particles.add(t.apply(rows[k].x), radii[k], mat.density, -1, materials[k]);
+            m.particles.orientation[i] = t.rotation;
+            m.particles.velocity[i] = t.rotation * rows[k].v;
+            m.particles.angular_velocity[i] = t.rotation * rows[k].omega;
+        }
+    }
+    rec.count = m.particles.size() - rec.first;
+    m.loose.push_back(std::move(rec));
 }
 
 }  // namespace
@@ -116,10 +191,26 @@ Model build_model(const Scene& scene) {
         if (placed + per_copy * copies_n > max_spheres)
             refuse(count_text(per_copy) + " spheres per copy", per_copy);
         m.memory = estimate_memory(placed + per_copy * copies_n, placed + per_copy * copies_n);
-        for (const SourceFiber& f : fibers) {
+        // Per-sphere materials of curve files: names to indices, each checked.
+        std::vector<std::vector<int>> materials(fibers.size());
+        for (std::size_t k = 0; k < fibers.size(); ++k) {
+            const geometry::SphereChain& chain = fibers[k].chain;
+            for (std::size_t c = 0; c < chain.materials.size(); ++c) {
+                std::ostringstream at;
+                at << where(scene, spec) << ": " << spec.file.string();
+                if (!chain.lines.empty()) at << ":" << chain.lines[c];
+                materials[k].push_back(material_of(scene, at.str(), chain.materials[c]));
+            }
+        }
+        for (std::size_t k = 0; k < fibers.size(); ++k) {
+            const SourceFiber& f = fibers[k];
             const FiberGroupSpec group = group_properties(spec, f.group);
-            const FiberMaterial& fm = scene.materials[std::size_t(group.material)].fiber;
-            if (fm.D_n > 0.0 || fm.D_t > 0.0) m.damping = true;
+            std::vector<int> used = materials[k];
+            if (used.empty()) used.push_back(group.material);
+            for (const int material : used) {
+                const FiberMaterial& fm = scene.materials[std::size_t(material)].fiber;
+                if (fm.D_n > 0.0 || fm.D_t > 0.0) m.damping = true;
+            }
             const geometry::SphereChain& chain = f.chain;
             std::ostringstream note;
             note.precision(6);
@@ -136,18 +227,19 @@ Model build_model(const Scene& scene) {
             copy_transforms(scene, spec, fibers, m.particles, m.mesh_walls, m.notes);
 
         for (std::size_t c = 0; c < copies.size(); ++c) {
-            for (const SourceFiber& f : fibers) {
+            for (std::size_t k = 0; k < fibers.size(); ++k) {
+                const SourceFiber& f = fibers[k];
                 const FiberGroupSpec group = group_properties(spec, f.group);
-                const MaterialSpec& mat = scene.materials[std::size_t(group.material)];
                 geometry::SphereChain chain = f.chain;
                 if (spec.copies.kind != CopiesSpec::Kind::none) geometry::apply(copies[c], chain);
                 const int fiber_id = static_cast<int>(m.fibers.size());
-                FiberRecord rec = add_chain(m, chain, spec, group, mat, fiber_id);
+                FiberRecord rec = add_chain(m, chain, spec, group, materials[k], scene, fiber_id);
                 rec.source = static_cast<int>(s);
                 rec.label = f.label;
                 if (copies.size() > 1) rec.label += " (copy " + std::to_string(c + 1) + ")";
-                const FiberBondSpec bond_spec{rec.first, rec.count, rec.closed,
-                                              group.max_distance_bond, group.keep_original_shape};
+                FiberBondSpec bond_spec{rec.first, rec.count, rec.closed, group.max_distance_bond,
+                                        group.keep_original_shape};
+                bond_spec.s_max_factor = group.max_distance_bond_factor;
                 if (auto err =
                         create_fiber_bonds(m.particles, m.fiber_materials, bond_spec, m.bonds))
                     throw SceneError(where(scene, spec) + ": " + rec.label + ": " + *err);
@@ -155,22 +247,36 @@ Model build_model(const Scene& scene) {
             }
         }
     }
+    // Loose spheres after the fibers: their random copies keep off the fibers.
+    for (std::size_t s = 0; s < scene.spheres.size(); ++s)
+        add_loose_spheres(scene, s, max_spheres, available, m);
     if (m.particles.size() == 0)
         throw SceneError(scene.file.string() + ": the scene has no spheres");
 
-    // Inserted spheres must not overlap (bonded neighbours touch by design).
-    std::vector<std::int32_t> index_in_fiber(m.particles.size());
+    // Inserted spheres must not overlap (bonded neighbours touch by design). For the check each
+    // loose sphere is a fiber of its own.
+    std::vector<std::int32_t> index_in_fiber(m.particles.size(), 0);
+    std::vector<std::int32_t> body = m.particles.fiber_id;
     std::vector<std::pair<std::size_t, std::size_t>> ring_ends;
     for (const FiberRecord& f : m.fibers) {
         for (std::size_t k = 0; k < f.count; ++k)
             index_in_fiber[f.first + k] = static_cast<std::int32_t>(k);
         if (f.closed) ring_ends.emplace_back(f.first, f.first + f.count - 1);
     }
-    if (auto o =
-            geometry::find_first_overlap(m.particles.position, m.particles.radius,
-                                         m.particles.fiber_id, index_in_fiber, 1e-9, ring_ends)) {
+    for (std::size_t i = 0; i < body.size(); ++i)
+        if (body[i] < 0) body[i] = static_cast<std::int32_t>(m.fibers.size() + i);
+    if (auto o = geometry::find_first_overlap(m.particles.position, m.particles.radius, body,
+                                              index_in_fiber, 1e-9, ring_ends)) {
         std::ostringstream msg;
         msg.precision(6);
+        if (m.particles.fiber_id[o->a] < 0 || m.particles.fiber_id[o->b] < 0) {
+            msg << scene.file.string()
+                << ": inserted spheres overlap: " << sphere_name(scene, m, o->a) << " and "
+                << sphere_name(scene, m, o->b) << " are " << o->distance
+                << " m apart, less than the sum of their radii " << o->contact_distance
+                << " m (move them apart or reduce the radius)";
+            throw SceneError(msg.str());
+        }
         if (m.particles.fiber_id[o->a] == m.particles.fiber_id[o->b]) {
             msg << scene.file.string() << ": fiber '" << m.fibers[m.particles.fiber_id[o->a]].label
                 << "' touches itself: its spheres " << index_in_fiber[o->a] << " and "
@@ -210,17 +316,13 @@ void check_wall_overlaps(const Scene& scene, Model& model) {
     const Particles& p = model.particles;
     std::size_t plane = 0, mesh = 0, touching = 0;
     double worst = 0.0;  // the largest overlap below the limit, / radius
-    const auto sphere_name = [&](std::size_t i) {
-        const FiberRecord& f = model.fibers[static_cast<std::size_t>(p.fiber_id[i])];
-        return "sphere " + std::to_string(i - f.first) + " of fiber '" + f.label + "'";
-    };
     const auto fail = [&](std::size_t i, const WallSpec& w, const std::string& what) {
         std::ostringstream msg;
         msg.precision(6);
-        msg << scene.file.string() << ": " << sphere_name(i) << " (centre [" << p.position[i].x()
-            << ", " << p.position[i].y() << ", " << p.position[i].z() << "] m, radius "
-            << p.radius[i] << " m) " << what << " " << w.key
-            << " at the start: move the fiber or the wall (a start overlap of at most "
+        msg << scene.file.string() << ": " << sphere_name(scene, model, i) << " (centre ["
+            << p.position[i].x() << ", " << p.position[i].y() << ", " << p.position[i].z()
+            << "] m, radius " << p.radius[i] << " m) " << what << " " << w.key
+            << " at the start: move the sphere or the wall (a start overlap of at most "
             << 100.0 * wall_overlap_limit << " % of the radius is allowed)";
         throw SceneError(msg.str());
     };
@@ -311,6 +413,26 @@ std::vector<MeshWall> mesh_walls(const Scene& scene, const Model& model) {
     return walls;
 }
 
+std::string sphere_name(const Scene& scene, const Model& model, std::size_t i) {
+    const std::int32_t fiber = model.particles.fiber_id[i];
+    if (fiber >= 0) {
+        const FiberRecord& f = model.fibers[static_cast<std::size_t>(fiber)];
+        return "sphere " + std::to_string(i - f.first) + " of fiber '" + f.label + "'";
+    }
+    for (const LooseRecord& r : model.loose) {
+        if (i < r.first || i >= r.first + r.count) continue;
+        const SphereSpec& spec = scene.spheres[std::size_t(r.source)];
+        const std::size_t row = (i - r.first) % r.lines.size();
+        const std::size_t copy = (i - r.first) / r.lines.size();
+        std::string name = "sphere " + std::to_string(i - r.first) + " of " + spec.key + " (" +
+                           spec.file.string() + ":" + std::to_string(r.lines[row]);
+        if (spec.copies.kind != CopiesSpec::Kind::none)
+            name += ", copy " + std::to_string(copy + 1);
+        return name + ")";
+    }
+    return "sphere " + std::to_string(i);
+}
+
 std::optional<std::string> sphere_contacts_needed(const Scene& scene, const Model& model) {
     switch (scene.contacts.sphere_sphere) {
         case ContactsSpec::Mode::on:
@@ -320,6 +442,10 @@ std::optional<std::string> sphere_contacts_needed(const Scene& scene, const Mode
         case ContactsSpec::Mode::automatic:
             break;
     }
+    std::size_t loose = 0;
+    for (const LooseRecord& r : model.loose) loose += r.count;
+    if (loose > 0 && (model.particles.size() >= 2 || !scene.walls.empty()))
+        return std::to_string(loose) + " loose spheres";
     if (model.fibers.size() >= 2) return std::to_string(model.fibers.size()) + " fibers";
     if (model.fibers.empty()) return std::nullopt;
     const FiberRecord& f = model.fibers.front();

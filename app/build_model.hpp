@@ -25,12 +25,22 @@ struct FiberRecord {
     double spacing = 0.0;  ///< chord spacing used [m]
 };
 
+/// The loose spheres of one [[spheres]] source (fiber_id -1): every copy of the file's rows,
+/// stored consecutively, copy by copy.
+struct LooseRecord {
+    std::size_t first = 0;           ///< first sphere
+    std::size_t count = 0;           ///< spheres: rows x copies
+    int source = 0;                  ///< index into Scene::spheres
+    std::vector<std::size_t> lines;  ///< the file line of each row, for messages
+};
+
 /// The live state of a run built from a Scene (DESIGN.md §1 calls it the System): the spheres,
 /// the bonds, the fibers they came from and the walls.
 struct Model {
     Particles particles;
     Bonds bonds;
     std::vector<FiberRecord> fibers;
+    std::vector<LooseRecord> loose;  ///< by [[spheres]] source
     std::vector<PlaneWall> walls;
     /// Triangle-mesh walls (the [[walls]] of type "mesh", in scene order), placed, with
     /// normals into the domain (lib/wall/triangle_mesh.hpp); the material index of each.
@@ -58,6 +68,9 @@ inline constexpr double wall_overlap_limit = 0.01;
 /// overlaps a wall (plane, rectangle or mesh) by more than wall_overlap_limit of its radius,
 /// naming the fiber, the sphere and the wall; adds a note for smaller overlaps.
 void check_wall_overlaps(const Scene& scene, Model& model);
+
+/// "sphere 3 of fiber '...'" or "sphere 2 of spheres[0] (bed.csv:4, copy 7)", for messages.
+std::string sphere_name(const Scene& scene, const Model& model, std::size_t i);
 
 /// The force terms of the scene, each only when needed: bonds when there are any, gravity when
 /// g != 0, sphere–sphere contacts when two unbonded spheres can meet (sphere_contacts_needed),

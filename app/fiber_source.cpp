@@ -29,6 +29,7 @@ FiberGroupSpec group_properties(const FiberSpec& spec, std::size_t g) {
     p.radius = spec.radius;
     p.spacing = spec.spacing;
     p.max_distance_bond = spec.max_distance_bond;
+    p.max_distance_bond_factor = spec.max_distance_bond_factor;
     p.keep_original_shape = spec.keep_original_shape;
     p.fit = spec.fit;
     return p;
@@ -57,23 +58,35 @@ std::vector<SourceFiber> read_fiber_source(const FiberSpec& spec, double max_sph
         }
     } else {
         std::vector<geometry::Centreline> curves = geometry::read_curve_file(spec.file);
-        // The count before discretising: each chord of s_0 takes at least s_0 of the polyline.
+        // The count before discretising: each chord of s_0 takes at least s_0 of the polyline;
+        // touching spheres are at least twice the smallest radius apart.
         double spheres = 0.0;
         for (geometry::Centreline& curve : curves) {
             for (Vec3& x : curve.points) x *= spec.placement.scale;
             double length = 0.0;
             for (std::size_t k = 1; k < curve.points.size(); ++k)
                 length += (curve.points[k] - curve.points[k - 1]).norm();
-            spheres += length / spec.spacing + 1.0;
+            double s_0 = spec.spacing;
+            if (spec.touching) {
+                s_0 = 2.0 * (curve.radii.empty()
+                                 ? spec.radius
+                                 : *std::min_element(curve.radii.begin(), curve.radii.end()));
+            }
+            spheres += length / s_0 + 1.0;
         }
         if (spheres > max_spheres) {
             std::ostringstream what;
-            what << spec.file.string() << " at spacing " << spec.spacing << " m";
+            what << spec.file.string() << " at spacing ";
+            if (spec.touching)
+                what << "\"touching\"";
+            else
+                what << spec.spacing << " m";
             throw geometry::SphereCountError(what.str(), spheres);
         }
         for (geometry::Centreline& curve : curves) {
             SourceFiber f;
-            f.chain = geometry::discretise(curve, spec.spacing, spec.fit);
+            f.chain = spec.touching ? geometry::discretise_touching(curve, spec.radius)
+                                    : geometry::discretise(curve, spec.spacing, spec.fit);
             f.label = curve.label;
             fibers.push_back(std::move(f));
         }
@@ -91,22 +104,33 @@ std::vector<geometry::RigidTransform> copy_transforms(const Scene& scene, const 
                                                       const Particles& placed,
                                                       const std::vector<TriangleMesh>& mesh_walls,
                                                       std::vector<std::string>& notes) {
-    const CopiesSpec& c = spec.copies;
-    const std::string where = scene.file.string() + ": " + spec.key + ".copies";
+    // Random copies: the body is every sphere of the source.
+    std::vector<Vec3> centres;
+    std::vector<double> radii;
+    if (spec.copies.kind == CopiesSpec::Kind::random) {
+        for (const SourceFiber& f : fibers) {
+            const double r = group_properties(spec, f.group).radius;
+            centres.insert(centres.end(), f.chain.centres.begin(), f.chain.centres.end());
+            if (f.chain.radii.empty())
+                radii.insert(radii.end(), f.chain.centres.size(), r);
+            else
+                radii.insert(radii.end(), f.chain.radii.begin(), f.chain.radii.end());
+        }
+    }
+    return copy_transforms(scene, spec.key, spec.copies, centres, radii, placed, mesh_walls, notes);
+}
+
+std::vector<geometry::RigidTransform> copy_transforms(
+    const Scene& scene, const std::string& key, const CopiesSpec& c,
+    const std::vector<Vec3>& centres, const std::vector<double>& radii, const Particles& placed,
+    const std::vector<TriangleMesh>& mesh_walls, std::vector<std::string>& notes) {
+    const std::string where = scene.file.string() + ": " + key + ".copies";
     if (c.kind == CopiesSpec::Kind::none) return {geometry::RigidTransform{}};
     if (c.kind == CopiesSpec::Kind::lattice) {
         return geometry::lattice_copies(
             c.lattice, {Vec3(c.step.x(), 0, 0), Vec3(0, c.step.y(), 0), Vec3(0, 0, c.step.z())});
     }
 
-    // Random copies: the body is every sphere of the source.
-    std::vector<Vec3> centres;
-    std::vector<double> radii;
-    for (const SourceFiber& f : fibers) {
-        const double r = group_properties(spec, f.group).radius;
-        centres.insert(centres.end(), f.chain.centres.begin(), f.chain.centres.end());
-        radii.insert(radii.end(), f.chain.centres.size(), r);
-    }
     geometry::InsertionRegion region;
     if (c.mesh.empty()) {
         region.lo = c.box_lo;
@@ -160,9 +184,9 @@ std::vector<geometry::RigidTransform> copy_transforms(const Scene& scene, const 
             throw SceneError(where + ": " + result.stopped +
                              " (or set allow_fewer = true to keep the copies placed)");
         }
-        notes.push_back(spec.key + ".copies: " + result.stopped);
+        notes.push_back(key + ".copies: " + result.stopped);
     } else {
-        notes.push_back(spec.key + ".copies: " + std::to_string(c.count) + " random copies in " +
+        notes.push_back(key + ".copies: " + std::to_string(c.count) + " random copies in " +
                         region.description + ", " + std::to_string(result.attempts) +
                         " tries (seed " + std::to_string(c.seed) + ")");
     }

@@ -48,4 +48,11 @@ std::vector<geometry::RigidTransform> copy_transforms(const Scene& scene, const 
                                                       const std::vector<TriangleMesh>& mesh_walls,
                                                       std::vector<std::string>& notes);
 
+/// The same for any rigid body of spheres (centres [m], radii [m]; used by random copies only):
+/// `key` names the table in messages ("spheres[0]").
+std::vector<geometry::RigidTransform> copy_transforms(
+    const Scene& scene, const std::string& key, const CopiesSpec& copies,
+    const std::vector<Vec3>& centres, const std::vector<double>& radii, const Particles& placed,
+    const std::vector<TriangleMesh>& mesh_walls, std::vector<std::string>& notes);
+
 }  // namespace fiberdem::app

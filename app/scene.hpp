@@ -46,13 +46,14 @@ struct SimulationSpec {
 /// Fiber properties of one 1D physical group of a gmsh source; the source's values unless the
 /// group's table overrides them.
 struct FiberGroupSpec {
-    std::string name;                  ///< physical group name (or tag); empty = every curve
-    std::string key;                   ///< "fibers[0].groups.thick", for messages
-    int material = 0;                  ///< index into Scene::materials
-    double radius = 0.0;               ///< [m]
-    double spacing = 0.0;              ///< s_0 [m]
-    double max_distance_bond = 0.0;    ///< maxDistanceBond [m]
-    bool keep_original_shape = false;  ///< on: rest shape = inserted shape; off: straight
+    std::string name;                       ///< physical group name (or tag); empty = every curve
+    std::string key;                        ///< "fibers[0].groups.thick", for messages
+    int material = 0;                       ///< index into Scene::materials
+    double radius = 0.0;                    ///< [m]
+    double spacing = 0.0;                   ///< s_0 [m]
+    double max_distance_bond = 0.0;         ///< maxDistanceBond [m]
+    double max_distance_bond_factor = 0.0;  ///< > 0: maxDistanceBond = this x each rest length
+    bool keep_original_shape = false;       ///< on: rest shape = inserted shape; off: straight
     geometry::Fit fit = geometry::Fit::spacing;
 };
 
@@ -75,11 +76,13 @@ struct FiberSpec {
     std::string key;             ///< "fibers[2]", for messages
     /// A curve file's fiber properties; for a gmsh file the defaults of its groups (radius and
     /// spacing 0, material 0 when [fibers.groups.NAME] tables give them instead).
-    double radius = 0.0;               ///< [m]
-    double spacing = 0.0;              ///< s_0 [m]
-    double max_distance_bond = 0.0;    ///< maxDistanceBond [m]
-    int material = 0;                  ///< index into Scene::materials
-    bool keep_original_shape = false;  ///< on: rest shape = inserted shape; off: straight
+    double radius = 0.0;                    ///< [m]
+    double spacing = 0.0;                   ///< s_0 [m]; 0 with touching
+    bool touching = false;                  ///< spacing = "touching": chords r_k + r_{k+1}
+    double max_distance_bond = 0.0;         ///< maxDistanceBond [m]
+    double max_distance_bond_factor = 0.0;  ///< > 0: maxDistanceBond = this x each rest length
+    int material = 0;                       ///< index into Scene::materials
+    bool keep_original_shape = false;       ///< on: rest shape = inserted shape; off: straight
     geometry::Fit fit = geometry::Fit::spacing;
     int fixed_first = 0;           ///< clamp the first k spheres of every fiber of this source
     int fixed_last = 0;            ///< clamp the last k spheres
@@ -88,6 +91,15 @@ struct FiberSpec {
     /// when the scene names none: every curve). Empty for a curve file.
     std::vector<FiberGroupSpec> groups;
     geometry::Placement placement;  ///< scale, rotate, translate (in that order)
+    CopiesSpec copies;
+};
+
+/// A [[spheres]] source: loose spheres (fiber_id -1) from a sphere file, with copies.
+struct SphereSpec {
+    std::filesystem::path file;    ///< sphere file (CSV), resolved against the scene's folder
+    std::string key;               ///< "spheres[0]", for messages
+    int material = 0;              ///< default index into Scene::materials
+    std::optional<double> radius;  ///< default radius [m]; needed unless the file gives radii
     CopiesSpec copies;
 };
 
@@ -121,6 +133,7 @@ struct Scene {
     SimulationSpec simulation;
     std::vector<MaterialSpec> materials;
     std::vector<FiberSpec> fibers;
+    std::vector<SphereSpec> spheres;
     std::vector<WallSpec> walls;
     ContactsSpec contacts;
 };

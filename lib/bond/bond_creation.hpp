@@ -18,12 +18,16 @@ struct FiberBondSpec {
     bool closed = false;               ///< ring: bond the last sphere to the first
     double s_max = 0.0;                ///< maxDistanceBond [m]
     bool keep_original_shape = false;  ///< on: rest = inserted shape; off: rest = straight
+    /// > 0: each bond's maxDistanceBond is this factor times its own rest length (s_max unused),
+    /// for chains whose spacing varies (spheres of varying radius that touch).
+    double s_max_factor = 0.0;
 };
 
 /// Creates the bonds of one fiber. The spheres' orientations must already be the fiber's
 /// rotation-minimising frames (body x = tangent) when keep_original_shape is off. Returns an
-/// error text, and creates nothing, when s_max <= the distance of two consecutive spheres (no
-/// bond would form) or s_max >= the distance to the next-but-one sphere (bonds would skip one).
+/// error text, and creates nothing, when a bond's s_max <= the distance of its two spheres (no
+/// bond would form) or >= the distance of either sphere to the sphere beyond the other
+/// (next-but-one: bonds would skip one).
 std::optional<std::string> create_fiber_bonds(const Particles& p,
                                               const std::vector<FiberMaterial>& materials,
                                               const FiberBondSpec& spec, Bonds& bonds);

@@ -151,3 +151,27 @@ TEST_CASE("bond creation: maxDistanceBond reaching the next-but-one sphere is an
         create_fiber_bonds(p, materials, {0, p.size(), false, 0.999 * next_but_one, true}, bonds));
     CHECK(bonds.size() == p.size() - 1);
 }
+
+TEST_CASE("bond creation: a maxDistanceBond factor gives each bond its own, checked per bond",
+          "[bond][creation]") {
+    // Spacings 1, 2 and 1 mm along x: next-but-one distances 3 and 3 mm.
+    Particles p = chain({{0, 0, 0}, {1e-3, 0, 0}, {3e-3, 0, 0}, {4e-3, 0, 0}}, r, rho);
+    Bonds bonds;
+    FiberBondSpec spec{0, p.size(), false, 0.0, false};
+    spec.s_max_factor = 1.4;
+    REQUIRE_FALSE(create_fiber_bonds(p, materials, spec, bonds));
+    REQUIRE(bonds.size() == 3);
+    CHECK(bonds.coeff(0).s_max == Approx(1.4e-3).epsilon(round_off));
+    CHECK(bonds.coeff(1).s_max == Approx(2.8e-3).epsilon(round_off));
+    CHECK(bonds.coeff(2).s_max == Approx(1.4e-3).epsilon(round_off));
+
+    // 1.6 x 2 mm = 3.2 mm reaches spheres 0 and 2, 3 mm apart: named with the factor.
+    spec.s_max_factor = 1.6;
+    Bonds none;
+    const auto error = create_fiber_bonds(p, materials, spec, none);
+    REQUIRE(error);
+    CHECK_THAT(*error, Contains("maxDistanceBond = 0.0032 m (maxDistanceBondFactor 1.6 x the "
+                                "rest length of spheres 1 and 2) >= the distance 0.003 m of "
+                                "spheres 0 and 2 (next-but-one)"));
+    CHECK(none.size() == 0);
+}
