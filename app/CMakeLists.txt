@@ -12,6 +12,7 @@ add_library(fiberdem_app STATIC
   scene/scene_schema.cpp
   scene/material_schema.cpp
   scene/fiber_schema.cpp
+  scene/sphere_schema.cpp
   scene/placement_schema.cpp
   scene/wall_schema.cpp
   build_model.cpp

@@ -52,16 +52,18 @@ nlohmann::json scene_json(const Scene& s) {
                                   {"coefficientRestitution", m.contact.e},
                                   {"coefficientFriction", m.contact.mu}};
     for (const auto& f : s.fibers) {
-        j["fibers"].push_back({{"file", f.file.string()},
-                               {"material", s.materials[f.material].name},
-                               {"radius", f.radius},
-                               {"spacing", f.spacing},
-                               {"maxDistanceBond", f.max_distance_bond},
-                               {"keep_original_shape", f.keep_original_shape},
-                               {"fit", f.fit == geometry::Fit::spacing ? "spacing" : "length"},
-                               {"fixed_first", f.fixed_first},
-                               {"fixed_last", f.fixed_last},
-                               {"scale", f.placement.scale}});
+        j["fibers"].push_back(
+            {{"file", f.file.string()},
+             {"material", s.materials[f.material].name},
+             {"radius", f.radius},
+             {"spacing", f.touching ? nlohmann::json("touching") : nlohmann::json(f.spacing)},
+             {"maxDistanceBond", f.max_distance_bond},
+             {"maxDistanceBondFactor", f.max_distance_bond_factor},
+             {"keep_original_shape", f.keep_original_shape},
+             {"fit", f.fit == geometry::Fit::spacing ? "spacing" : "length"},
+             {"fixed_first", f.fixed_first},
+             {"fixed_last", f.fixed_last},
+             {"scale", f.placement.scale}});
         // gmsh groups with their resolved properties, and the copies.
         for (const auto& g : f.groups)
             j["fibers"].back()["groups"].push_back(
@@ -76,6 +78,15 @@ nlohmann::json scene_json(const Scene& s) {
             j["fibers"].back()["copies"] = {{"lattice", f.copies.lattice}};
         if (f.copies.kind == CopiesSpec::Kind::random)
             j["fibers"].back()["copies"] = {{"random", f.copies.count}, {"seed", f.copies.seed}};
+    }
+    for (const auto& sp : s.spheres) {
+        j["spheres"].push_back(
+            {{"file", sp.file.string()}, {"material", s.materials[std::size_t(sp.material)].name}});
+        if (sp.radius) j["spheres"].back()["radius"] = *sp.radius;
+        if (sp.copies.kind == CopiesSpec::Kind::lattice)
+            j["spheres"].back()["copies"] = {{"lattice", sp.copies.lattice}};
+        if (sp.copies.kind == CopiesSpec::Kind::random)
+            j["spheres"].back()["copies"] = {{"random", sp.copies.count}, {"seed", sp.copies.seed}};
     }
     for (const auto& w : s.walls) {
         if (w.type == WallSpec::Type::mesh) {
@@ -137,6 +148,10 @@ void print_pipeline(std::ostream& os, const Scene& scene, const Model& model, co
         os << "  " << scene.fibers[k].key << " (" << scene.fibers[k].file.filename().string()
            << "): " << fibers[k] << " fibers, " << spheres[k] << " spheres, " << bonds[k]
            << " bonds\n";
+    for (const LooseRecord& r : model.loose)
+        os << "  " << scene.spheres[std::size_t(r.source)].key << " ("
+           << scene.spheres[std::size_t(r.source)].file.filename().string() << "): " << r.count
+           << " loose spheres\n";
     for (std::size_t w = 0; w < model.mesh_walls.size(); ++w)
         os << "  mesh wall " << w << ": " << model.mesh_walls[w].triangles.size() << " triangles, "
            << model.mesh_walls[w].vertices.size() << " vertices\n";

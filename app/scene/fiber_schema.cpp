@@ -51,6 +51,22 @@ std::optional<geometry::Fit> read_fit(const TomlReader& in, const toml::table& t
     return *k == 0 ? geometry::Fit::spacing : geometry::Fit::length;
 }
 
+/// spacing = "touching" (a curve file's consecutive spheres touch); false for a number.
+bool read_touching(const TomlReader& in, const toml::table& t, const std::string& path, bool gmsh) {
+    const toml::node* n = t.get("spacing");
+    const auto* s = n == nullptr ? nullptr : n->as_string();
+    if (s == nullptr) return false;
+    if (s->get() != "touching") {
+        in.fail_value(path + ".spacing", *n, "must be a number > 0 m or \"touching\"");
+    }
+    if (gmsh) {
+        in.fail_value(path + ".spacing", *n,
+                      "\"touching\" is for curve files (their radius column); give a gmsh "
+                      "source a spacing [m]");
+    }
+    return true;
+}
+
 /// A fiber source's properties, the defaults of its groups.
 struct GroupDefaults {
     FiberGroupSpec base;
@@ -83,6 +99,8 @@ FiberGroupSpec read_group(const TomlReader& in, const std::vector<MaterialSpec>&
     // A group with its own spacing gets its own default maxDistanceBond.
     f.max_distance_bond =
         max_distance_bond(in, g, path, f.spacing, spacing ? std::nullopt : d.given_s_max);
+    // A group's own maxDistanceBond replaces the source's factor.
+    if (g.contains("maxDistanceBond")) f.max_distance_bond_factor = 0.0;
     f.keep_original_shape =
         in.on_off(g, path, "keep_original_shape").value_or(f.keep_original_shape);
     f.fit = read_fit(in, g, path).value_or(f.fit);
@@ -159,21 +177,44 @@ FiberSpec read_fiber(const TomlReader& in, const std::vector<MaterialSpec>& mate
         base.spacing = in.number(t, path, "spacing", positive, "m").value_or(0.0);
     } else {
         base.radius = in.required_number(t, path, "radius", positive, "m");
-        base.spacing = in.required_number(t, path, "spacing", positive, "m");
+        f.touching = read_touching(in, t, path, gmsh);
+        if (!f.touching) base.spacing = in.required_number(t, path, "spacing", positive, "m");
+    }
+    const auto factor =
+        in.number(t, path, "maxDistanceBondFactor", Range{1.0, false, 2.0, false}, "");
+    if (factor && t.contains("maxDistanceBond")) {
+        in.fail(path + ".maxDistanceBondFactor",
+                "give maxDistanceBond [m] or maxDistanceBondFactor (times each bond's rest "
+                "length), not both");
+    }
+    if (f.touching && t.contains("maxDistanceBond")) {
+        in.fail_value(path + ".maxDistanceBond", *t.get("maxDistanceBond"),
+                      "with spacing = \"touching\" the rest lengths vary: give "
+                      "maxDistanceBondFactor (times each bond's rest length, in (1, 2)) instead");
     }
     if (base.spacing > 0.0) {
-        base.max_distance_bond = max_distance_bond(in, t, path, base.spacing, std::nullopt);
+        base.max_distance_bond = factor
+                                     ? *factor * base.spacing
+                                     : max_distance_bond(in, t, path, base.spacing, std::nullopt);
         if (t.contains("maxDistanceBond")) d.given_s_max = base.max_distance_bond;
     } else if (t.contains("maxDistanceBond")) {
         in.fail(path + ".maxDistanceBond", "needs spacing in the same table");
     }
+    // Touching spheres: 1.1 times each bond's rest length, as 1.1 spacing otherwise.
+    base.max_distance_bond_factor = factor.value_or(f.touching ? 1.1 : 0.0);
     base.keep_original_shape = in.on_off(t, path, "keep_original_shape").value_or(false);
     base.fit = read_fit(in, t, path).value_or(geometry::Fit::spacing);
+    if (f.touching && base.fit == geometry::Fit::length) {
+        in.fail_value(path + ".fit", *t.get("fit"),
+                      "spacing = \"touching\" fixes every chord (r_k + r_k+1): only fit = "
+                      "\"spacing\" applies");
+    }
 
     f.material = std::max(base.material, 0);
     f.radius = base.radius;
     f.spacing = base.spacing;
     f.max_distance_bond = base.max_distance_bond;
+    f.max_distance_bond_factor = base.max_distance_bond_factor;
     f.keep_original_shape = base.keep_original_shape;
     f.fit = base.fit;
     if (groups != nullptr) {

@@ -106,15 +106,24 @@ Scene load_scene(const std::filesystem::path& file) {
     const toml::node* fibers = root.get("fibers");
     const toml::array* fiber_array =
         fibers == nullptr ? nullptr : &in.array_of_tables(*fibers, "fibers");
-    if (fiber_array == nullptr || fiber_array->empty()) {
+    const toml::node* spheres = root.get("spheres");
+    const toml::array* sphere_array =
+        spheres == nullptr ? nullptr : &in.array_of_tables(*spheres, "spheres");
+    if ((fiber_array == nullptr || fiber_array->empty()) &&
+        (sphere_array == nullptr || sphere_array->empty())) {
         in.fail("fibers",
                 "no fiber source; at least one [[fibers]] table (file, material, radius, "
-                "spacing) is required");
+                "spacing) or [[spheres]] table (file, material) is required");
     }
-    for (std::size_t k = 0; k < fiber_array->size(); ++k) {
+    for (std::size_t k = 0; fiber_array != nullptr && k < fiber_array->size(); ++k) {
         const std::string key = "fibers[" + std::to_string(k) + "]";
         scene.fibers.push_back(read_fiber(
             in, scene.materials, in.table_of(*fiber_array->get(k), key, "[[fibers]]"), key));
+    }
+    for (std::size_t k = 0; sphere_array != nullptr && k < sphere_array->size(); ++k) {
+        const std::string key = "spheres[" + std::to_string(k) + "]";
+        scene.spheres.push_back(read_spheres(
+            in, scene.materials, in.table_of(*sphere_array->get(k), key, "[[spheres]]"), key));
     }
 
     if (const toml::node* walls = root.get("walls")) {
@@ -135,9 +144,13 @@ std::vector<std::pair<std::string, std::vector<std::string>>> scene_keys() {
     const auto strings = [](KeyList keys) {
         return std::vector<std::string>(keys.begin(), keys.end());
     };
-    return {{"simulation", strings(simulation_keys)}, {"materials.NAME", strings(material_keys)},
-            {"fibers", strings(fiber_keys)},          {"walls", strings(wall_keys)},
-            {"contacts", strings(contacts_keys)},     {"copies", strings(random_keys)}};
+    return {{"simulation", strings(simulation_keys)},
+            {"materials.NAME", strings(material_keys)},
+            {"fibers", strings(fiber_keys)},
+            {"spheres", strings(sphere_keys)},
+            {"walls", strings(wall_keys)},
+            {"contacts", strings(contacts_keys)},
+            {"copies", strings(random_keys)}};
 }
 
 }  // namespace fiberdem::app

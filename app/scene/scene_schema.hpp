@@ -16,8 +16,8 @@
 
 namespace fiberdem::app::schema {
 
-inline constexpr auto root_tables =
-    std::to_array<std::string_view>({"simulation", "materials", "fibers", "walls", "contacts"});
+inline constexpr auto root_tables = std::to_array<std::string_view>(
+    {"simulation", "materials", "fibers", "spheres", "walls", "contacts"});
 inline constexpr auto contacts_keys = std::to_array<std::string_view>({"sphere_sphere", "skin"});
 inline constexpr auto simulation_keys =
     std::to_array<std::string_view>({"duration", "dt", "dt_safety", "output_interval", "gravity",
@@ -27,8 +27,12 @@ inline constexpr auto material_keys = std::to_array<std::string_view>(
      "fiberTangentialDampingRatio", "youngsModulus", "poissonsRatio", "coefficientRestitution",
      "coefficientFriction"});
 inline constexpr auto fiber_keys = std::to_array<std::string_view>(
-    {"file", "material", "radius", "spacing", "maxDistanceBond", "keep_original_shape", "fit",
-     "fixed_first", "fixed_last", "velocity", "groups", "scale", "rotate", "translate", "copies"});
+    {"file", "material", "radius", "spacing", "maxDistanceBond", "maxDistanceBondFactor",
+     "keep_original_shape", "fit", "fixed_first", "fixed_last", "velocity", "groups", "scale",
+     "rotate", "translate", "copies"});
+/// Keys of a [[spheres]] table: loose spheres from a sphere file.
+inline constexpr auto sphere_keys =
+    std::to_array<std::string_view>({"file", "material", "radius", "copies"});
 /// Keys of a [fibers.groups.NAME] table: the fiber properties a physical group may override.
 inline constexpr auto group_keys = std::to_array<std::string_view>(
     {"material", "radius", "spacing", "maxDistanceBond", "keep_original_shape", "fit"});
@@ -71,6 +75,10 @@ CopiesSpec read_copies(const TomlReader& in, const toml::table& t, const std::st
 // -- fiber_schema.cpp ---------------------------------------------------------------------------
 FiberSpec read_fiber(const TomlReader& in, const std::vector<MaterialSpec>& materials,
                      const toml::table& t, const std::string& path);
+
+// -- sphere_schema.cpp -------------------------------------------------------------------------
+SphereSpec read_spheres(const TomlReader& in, const std::vector<MaterialSpec>& materials,
+                        const toml::table& t, const std::string& path);
 
 // -- wall_schema.cpp ----------------------------------------------------------------------------
 WallSpec read_wall(const TomlReader& in, const std::vector<MaterialSpec>& materials,

@@ -49,3 +49,9 @@ add_executable(run_limits_tests run_limits_test.cpp)
 target_link_libraries(run_limits_tests PRIVATE fiberdem_app fiberdem_catch_main fiberdem_warnings)
 catch_discover_tests(run_limits_tests)
 # --- end run_folder_tests, run_limits_tests ------------------------------------------------------
+
+# --- scene_breadth_tests: tapered and two-material fibers, touching spacing, loose spheres -------
+add_executable(scene_breadth_tests scene_breadth_test.cpp)
+target_link_libraries(scene_breadth_tests PRIVATE fiberdem_app fiberdem_catch_main fiberdem_warnings)
+catch_discover_tests(scene_breadth_tests)
+# --- end scene_breadth_tests ---------------------------------------------------------------------

@@ -247,7 +247,8 @@ TEST_CASE("load_scene: unknown keys and tables list the valid ones", "[scene][er
         error_of(with(minimal_scene, "radius = 0.5e-3", "radius = 0.5e-3\nradus = 1"));
     CHECK_THAT(f, Contains("fibers[0].radus: unknown key"));
     CHECK_THAT(f, Contains("valid keys: file, material, radius, spacing, maxDistanceBond, "
-                           "keep_original_shape, fit, fixed_first, fixed_last, velocity"));
+                           "maxDistanceBondFactor, keep_original_shape, fit, fixed_first, "
+                           "fixed_last, velocity"));
 
     const std::string m = error_of(with(minimal_scene, "density = 1000", "density = 1000\nE = 1"));
     CHECK_THAT(m, Contains("materials.straw.E: unknown key"));
@@ -256,7 +257,8 @@ TEST_CASE("load_scene: unknown keys and tables list the valid ones", "[scene][er
 
     const std::string t = error_of(std::string(minimal_scene) + "\n[output]\nevery = 1\n");
     CHECK_THAT(t, Contains("output: unknown top-level table"));
-    CHECK_THAT(t, Contains("valid top-level tables: simulation, materials, fibers, walls"));
+    CHECK_THAT(t, Contains("valid top-level tables: simulation, materials, fibers, spheres, "
+                           "walls"));
 
     const std::string r = error_of("dt = 1e-6\n" + std::string(minimal_scene));
     CHECK_THAT(r, Contains("dt: key outside any table (it belongs in [simulation])"));

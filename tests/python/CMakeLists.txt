@@ -16,6 +16,7 @@ set(FIBERDEM_PY_TESTS
   hostile_catalogue_test
   output_thread_test
   bond_lanes_test
+  scene_breadth_bad_input_test
 )
 # resume_test.py's cases run inside hostile_catalogue_test (its catalogue()); alone:
 # python3 tests/python/resume_test.py build/fiberdem .
