@@ -29,7 +29,7 @@ endforeach()
 # Every example's README figure (examples/*/check.py), one test per example; and that every
 # example has one. Full runs of all: scripts/check-examples.sh.
 set(FIBERDEM_EXAMPLE_CHECKS arc_relax arcs_drop cantilever fiber_break fiber_bundle fiber_pile
-    helix_drop helix_spring incline_friction)
+    helix_drop helix_spring incline_friction tapered_cantilever fibers_in_granular_bed)
 foreach(e ${FIBERDEM_EXAMPLE_CHECKS})
   add_test(NAME example_${e}
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/example_check_test.py

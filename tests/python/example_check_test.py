@@ -60,6 +60,18 @@ EXAMPLES = {
     # The pile's full run takes minutes: its free fall, 0.015 s of the 0.3 s.
     "fiber_pile": (["--duration", "0.015"], [
         (r"free fall over (\d+) outputs .* to (\S+) relative", lambda n, err: n >= 4 and err <= 1e-6)]),
+    # The settling takes minutes: the scene and the fall of everything before the first contact
+    # (t = 0.020 s).
+    "fibers_in_granular_bed": (["--duration", "0.018"], [
+        (r"5000 loose spheres \(2500 of 1.5 mm, 2500 of 1 mm\), 12 fibers of \[31\] spheres; "
+         r"M = (\S+) kg", lambda M: abs(M - 0.114732) <= 1e-6),
+        (r"free fall over (\d+) outputs .* to (\S+) relative",
+         lambda n, err: n >= 4 and err <= 1e-6)]),
+    "tapered_cantilever": ([], [
+        (r"radii against r\(x\) to (\S+), chords against r_k \+ r_k\+1 to (\S+)",
+         lambda r, c: r <= 1e-9 and c <= 1e-9),
+        (r"tip deflection (\S+) m, Euler-Bernoulli (\S+) m",
+         lambda w, w_eb: abs(w_eb - 5.5052e-4) <= 1e-8 and abs(w / w_eb - 1) <= 0.005)]),
     # tests/python/three_point_bending_test.py runs this example's first half and its check.py.
     "three_point_bending": None,
 }
