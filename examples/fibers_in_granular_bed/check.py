@@ -59,7 +59,7 @@ def main(out):
         return ok
     F = sum(float(rows[-1][f"wall_{k}_force_z"]) for k in range(5))
     print(f"at t = {t_end:.3f} s: the walls carry {-F:.6f} N against M g = {M * G:.6f} N "
-          f"({100 * (-F / (M * G) - 1.0):+.2f} %)")
+          f"({100 * (-F / (M * G) - 1.0):+.3f} %)")
     return ok and abs(-F / (M * G) - 1.0) <= WEIGHT_TOLERANCE
 
 
