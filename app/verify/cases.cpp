@@ -6,6 +6,7 @@ std::vector<VerifyCase> all_cases(bool quick) {
     std::vector<VerifyCase> cases;
     for (const double D : {0.0, 0.1, 1.0, 2.0}) cases.push_back(axial_pair_case(D, quick));
     cases.push_back(shear_pair_case(quick));
+    cases.push_back(unequal_pair_axial_case(quick));
     cases.push_back(axial_chain_case(quick));
     cases.push_back(modal_case(false, quick));
     cases.push_back(modal_case(true, quick));

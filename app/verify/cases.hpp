@@ -17,6 +17,10 @@ VerifyCase axial_pair_case(double D, bool quick);
 /// shear mode omega^2 = k_t (1/m_i + 1/m_j + l_i^2/I_i + l_j^2/I_j) with the model's levers.
 VerifyCase shear_pair_case(bool quick);
 
+/// The unequal pair of shear_pair_case (two materials, D = 0.1) stretched and released: the
+/// damped oscillator with omega_0 and m* from the seed's pair formulas, written out by hand.
+VerifyCase unequal_pair_axial_case(bool quick);
+
 /// The shear frequency by the formula and by the linearised modal analysis of the same pair.
 struct ShearFrequencyCheck {
     double omega_formula = 0.0;  ///< [rad/s]

@@ -49,6 +49,22 @@ Vec3 shear_displacement(const BondedSystem& s) {
     return w - n.dot(w) * n;
 }
 
+/// u(t) of the damped oscillator u'' + 2 D omega_0 u' + omega_0^2 u = 0 from u(0) = u_0 at rest.
+auto damped_oscillator(double u_0, double omega_0, double D) {
+    return [=](double t) {
+        const double decay = std::exp(-D * omega_0 * t);
+        if (D < 1.0) {
+            const double omega_d = omega_0 * std::sqrt(1.0 - D * D);
+            return u_0 * decay *
+                   (std::cos(omega_d * t) + D * omega_0 / omega_d * std::sin(omega_d * t));
+        }
+        if (D == 1.0) return u_0 * decay * (1.0 + omega_0 * t);
+        const double omega_h = omega_0 * std::sqrt(D * D - 1.0);
+        return u_0 * decay *
+               (std::cosh(omega_h * t) + D * omega_0 / omega_h * std::sinh(omega_h * t));
+    };
+}
+
 }  // namespace
 
 VerifyCase axial_pair_case(double D, bool quick) {
@@ -70,18 +86,7 @@ VerifyCase axial_pair_case(double D, bool quick) {
         "(omega_0 dt)^2: Verlet's phase error (omega dt)^2/24 per radian over 3 periods is "
         "0.79 (omega_0 dt)^2";
 
-    auto exact = [=](double t) {
-        const double decay = std::exp(-D * omega_0 * t);
-        if (D < 1.0) {
-            const double omega_d = omega_0 * std::sqrt(1.0 - D * D);
-            return u_0 * decay *
-                   (std::cos(omega_d * t) + D * omega_0 / omega_d * std::sin(omega_d * t));
-        }
-        if (D == 1.0) return u_0 * decay * (1.0 + omega_0 * t);
-        const double omega_h = omega_0 * std::sqrt(D * D - 1.0);
-        return u_0 * decay *
-               (std::cosh(omega_h * t) + D * omega_0 / omega_h * std::sinh(omega_h * t));
-    };
+    const auto exact = damped_oscillator(u_0, omega_0, D);
     const auto [dt_sample, samples] = sampling_over(c, 3.0 * T);
     c.run = [=](double dt) {
         BondedSystem s = make();
@@ -145,6 +150,52 @@ VerifyCase shear_pair_case(bool quick) {
         Simulation sim(s.p, bond_terms(s), dt, 0.0);
         return sampled_run(sim, dt, dt_sample, samples, [&](double t) {
             return std::abs(shear_displacement(s).y() - y_0 * std::cos(omega * t)) / y_0;
+        });
+    };
+    return c;
+}
+
+VerifyCase unequal_pair_axial_case(bool quick) {
+    // The spheres and materials of the shear case, D = 0.1 in both, bending on.
+    constexpr double D = 0.1;
+    const FiberMaterial a{shear_a.Y, shear_a.nu, D, D}, b{shear_b.Y, shear_b.nu, D, D};
+    const double s_0 = r_i + r_j;
+    auto make = [=] {
+        return bonded_fiber({{Vec3::Zero(), r_i, rho_i, 0}, {Vec3(s_0, 0.0, 0.0), r_j, rho_j, 1}},
+                            {a, b}, 1.5 * s_0, true);
+    };
+    // DESIGN.md §3.1 by hand, not from the model's coefficients: k_n = Y* pi r*^2 / s_0, m*.
+    const double Y_star = 1.0 / ((1.0 - sqr(a.nu)) / a.Y + (1.0 - sqr(b.nu)) / b.Y);
+    const double r_star = r_i * r_j / (r_i + r_j);
+    const double k_n = Y_star * pi * sqr(r_star) / s_0;
+    const double m_i = rho_i * 4.0 / 3.0 * pi * r_i * r_i * r_i;
+    const double m_j = rho_j * 4.0 / 3.0 * pi * r_j * r_j * r_j;
+    const double omega_0 = std::sqrt(k_n * (m_i + m_j) / (m_i * m_j));
+    const double T = 2.0 * pi / omega_0;
+    const double u_0 = 0.01 * s_0;
+    BondedSystem probe = make();
+
+    VerifyCase c;
+    c.name = "unequal_pair_axial";
+    c.system =
+        "two bonded unequal spheres (r 0.5/0.7 mm, two materials, D_n = 0.1), stretched by 1% "
+        "and released";
+    c.reference =
+        "damped oscillator with the seed's pair formulas: omega_0^2 = Y* pi r*^2 / (s_0 m*), "
+        "r* = r_i r_j / (r_i + r_j), ratio D";
+    c.measure = "max |u - u_exact| / u_0 over 3 periods";
+    c.dt_critical = critical_step(probe.p, bond_terms(probe));
+    second_order_ladder(c, halving_ladder(0.5, quick ? 4 : 7), omega_0, 1.0);
+    c.tolerance_note = "(omega_0 dt)^2, as the equal pair";
+    const auto exact = damped_oscillator(u_0, omega_0, D);
+    const auto [dt_sample, samples] = sampling_over(c, 3.0 * T);
+    c.run = [=](double dt) {
+        BondedSystem s = make();
+        s.p.position[1].x() += u_0;
+        Simulation sim(s.p, bond_terms(s), dt, 0.0);
+        return sampled_run(sim, dt, dt_sample, samples, [&](double t) {
+            const double u = (s.p.position[1] - s.p.position[0]).norm() - s_0;
+            return std::abs(u - exact(t)) / u_0;
         });
     };
     return c;

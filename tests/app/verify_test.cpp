@@ -41,6 +41,7 @@ TEST_CASE("verify: two-sphere and chain cases converge at second order within to
     std::vector<VerifyCase> cases;
     for (const double D : {0.0, 0.1, 1.0, 2.0}) cases.push_back(axial_pair_case(D, true));
     cases.push_back(shear_pair_case(true));
+    cases.push_back(unequal_pair_axial_case(true));
     cases.push_back(axial_chain_case(true));
     check_cases(cases);
 }
