@@ -44,6 +44,7 @@ add_library(fiberdem_app STATIC
   verify/chain_case.cpp
   verify/modal_cases.cpp
   verify/cantilever_cases.cpp
+  verify/tapered_cantilever_case.cpp
   verify/hertz_case.cpp
   verify/critical_step_study.cpp
   verify/stability_study.cpp

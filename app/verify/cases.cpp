@@ -14,6 +14,7 @@ std::vector<VerifyCase> all_cases(bool quick) {
     cases.push_back(cantilever_static_case(CantileverLoad::tip, quick));
     cases.push_back(cantilever_static_case(CantileverLoad::gravity, quick));
     cases.push_back(cantilever_frequency_case(quick));
+    cases.push_back(tapered_cantilever_case(quick));
     cases.push_back(hertz_wall_case(HertzMeasure::contact_time, 1.0, quick));
     cases.push_back(hertz_wall_case(HertzMeasure::restitution, 1.0, quick));
     cases.push_back(hertz_wall_case(HertzMeasure::restitution, 0.5, quick));

@@ -49,6 +49,11 @@ VerifyCase cantilever_static_case(CantileverLoad load, bool quick);
 /// eigenfrequency (the time error); cantilever_model_errors gives the model error.
 VerifyCase cantilever_frequency_case(bool quick);
 
+/// Tapered cantilever of touching spheres (radius 4 -> 2 mm) settled under its weight against the
+/// exact static solution of the discrete chain (time error); the note gives the model error
+/// against Euler–Bernoulli of the linearly tapered section.
+VerifyCase tapered_cantilever_case(bool quick);
+
 /// Discrete-chain cantilever against the continuum, N spheres per length L at fixed radius.
 struct ModelErrorRow {
     std::string quantity;     ///< "tip load", "gravity", "first frequency"

@@ -10,7 +10,8 @@
 namespace fiberdem::app {
 
 BondedSystem bonded_fiber(const std::vector<SphereSpec>& spheres,
-                          std::vector<FiberMaterial> materials, double s_max, bool bending) {
+                          std::vector<FiberMaterial> materials, double s_max, bool bending,
+                          double s_max_factor) {
     BondedSystem s;
     s.materials = std::move(materials);
     s.bending = bending;
@@ -19,7 +20,7 @@ BondedSystem bonded_fiber(const std::vector<SphereSpec>& spheres,
         s.p.fixed[i] = k.fixed ? 1 : 0;
         s.p.orientation[i] = k.orientation;
     }
-    const FiberBondSpec spec{0, s.p.size(), false, s_max, true};
+    const FiberBondSpec spec{0, s.p.size(), false, s_max, true, s_max_factor};
     if (auto error = create_fiber_bonds(s.p, s.materials, spec, s.bonds))
         throw std::logic_error("verification system: " + *error);
     for (const FiberMaterial& m : s.materials) s.damping = s.damping || m.D_n > 0.0 || m.D_t > 0.0;

@@ -34,10 +34,12 @@ struct BondedSystem {
 };
 
 /// One fiber through the given spheres, consecutive spheres bonded with keep_original_shape on
-/// (the given configuration is stress-free, exactly). s_max [m]. Throws std::logic_error when
-/// create_fiber_bonds refuses the fiber (a bug in the case, not a user error).
+/// (the given configuration is stress-free, exactly). s_max [m], or s_max_factor > 0 times each
+/// bond's rest length. Throws std::logic_error when create_fiber_bonds refuses the fiber (a bug
+/// in the case, not a user error).
 BondedSystem bonded_fiber(const std::vector<SphereSpec>& spheres,
-                          std::vector<FiberMaterial> materials, double s_max, bool bending);
+                          std::vector<FiberMaterial> materials, double s_max, bool bending,
+                          double s_max_factor = 0.0);
 
 /// Straight chain of n equal spheres along +x from the origin, spacing s_0 [m], s_max = 1.5 s_0.
 BondedSystem straight_chain(std::size_t n, double r, double rho, double s_0, const FiberMaterial& m,

@@ -57,7 +57,7 @@ TEST_CASE(
     "[verify]") {
     check_cases({cantilever_static_case(CantileverLoad::tip, true),
                  cantilever_static_case(CantileverLoad::gravity, true),
-                 cantilever_frequency_case(true)});
+                 cantilever_frequency_case(true), tapered_cantilever_case(true)});
 }
 
 TEST_CASE(
