@@ -12,6 +12,7 @@ add_library(fiberdem_app STATIC
   scene/scene_schema.cpp
   scene/material_schema.cpp
   scene/fiber_schema.cpp
+  scene/sphere_schema.cpp
   scene/placement_schema.cpp
   scene/wall_schema.cpp
   build_model.cpp
@@ -44,6 +45,7 @@ add_library(fiberdem_app STATIC
   verify/chain_case.cpp
   verify/modal_cases.cpp
   verify/cantilever_cases.cpp
+  verify/tapered_cantilever_case.cpp
   verify/hertz_case.cpp
   verify/critical_step_study.cpp
   verify/stability_study.cpp

@@ -17,6 +17,10 @@ VerifyCase axial_pair_case(double D, bool quick);
 /// shear mode omega^2 = k_t (1/m_i + 1/m_j + l_i^2/I_i + l_j^2/I_j) with the model's levers.
 VerifyCase shear_pair_case(bool quick);
 
+/// The unequal pair of shear_pair_case (two materials, D = 0.1) stretched and released: the
+/// damped oscillator with omega_0 and m* from the seed's pair formulas, written out by hand.
+VerifyCase unequal_pair_axial_case(bool quick);
+
 /// The shear frequency by the formula and by the linearised modal analysis of the same pair.
 struct ShearFrequencyCheck {
     double omega_formula = 0.0;  ///< [rad/s]
@@ -44,6 +48,11 @@ VerifyCase cantilever_static_case(CantileverLoad load, bool quick);
 /// First bending frequency of the undamped cantilever against the discrete chain's own first
 /// eigenfrequency (the time error); cantilever_model_errors gives the model error.
 VerifyCase cantilever_frequency_case(bool quick);
+
+/// Tapered cantilever of touching spheres (radius 4 -> 2 mm) settled under its weight against the
+/// exact static solution of the discrete chain (time error); the note gives the model error
+/// against Euler–Bernoulli of the linearly tapered section.
+VerifyCase tapered_cantilever_case(bool quick);
 
 /// Discrete-chain cantilever against the continuum, N spheres per length L at fixed radius.
 struct ModelErrorRow {
