@@ -1,6 +1,6 @@
 #!/usr/bin/python3
-"""Bad input for the keys and columns of tapered fibers, touching spacing, maxDistanceBondFactor
-and loose spheres (docs/scene.md): each case exits with status 2, prints a message naming the
+"""Bad input for the keys and columns of tapered fibers, touching spacing, maxDistanceBondFactor,
+loose spheres and clamped ends that move (docs/scene.md): each case exits with status 2, prints a message naming the
 file and key or line, the value and what is valid, and leaves no output directory behind."""
 
 from pathlib import Path
@@ -100,6 +100,19 @@ CASES = [
      {"bed.csv": "x,y,z\n0,0,0\n"}, ["spheres[0].copies: placed", "of 1000 copies"]),
     ("spheres as a table", HEAD + '\n[spheres]\nfile = "bed.csv"\n', {"bed.csv": "x,y,z\n0,0,0\n"},
      ["spheres", "write [[spheres]]"]),
+    # Clamped ends that move.
+    ("a clamp's velocity without the clamp",
+     fiber("spacing = 1.0e-3\nfixed_last_velocity = [0.1, 0.0, 0.0]"), {"f.csv": STRAIGHT},
+     ["fibers[0].fixed_last_velocity", "clamps none", "fixed_last >= 1"]),
+    ("a clamp's turn without the clamp",
+     fiber("spacing = 1.0e-3\nfixed_last = 1\nfixed_first_angular_velocity = [1.0, 0.0, 0.0]"),
+     {"f.csv": STRAIGHT}, ["fibers[0].fixed_first_angular_velocity", "fixed_first >= 1"]),
+    ("a clamp's velocity not finite",
+     fiber("spacing = 1.0e-3\nfixed_first = 1\nfixed_first_velocity = [nan, 0.0, 0.0]"),
+     {"f.csv": STRAIGHT}, ["fibers[0].fixed_first_velocity", "nan"]),
+    ("a clamp's velocity of two numbers",
+     fiber("spacing = 1.0e-3\nfixed_first = 1\nfixed_first_velocity = [0.1, 0.0]"),
+     {"f.csv": STRAIGHT}, ["fibers[0].fixed_first_velocity", "3"]),
 ]
 
 
