@@ -24,8 +24,16 @@ std::vector<MaterialSpec> read_materials(const TomlReader& in, const toml::table
         MaterialSpec m;
         m.name = name;
         m.density = in.required_number(t, path, "density", positive, "kg/m^3");
-        m.fiber.Y = in.required_number(t, path, "fiberStiffnessYM", positive, "Pa");
-        m.fiber.nu = in.required_number(t, path, "fiberPoissonsRatio", poisson_range, "");
+        // A material of loose spheres or walls only may give just the contact's modulus and
+        // ratio: each pair defaults to the other, and one of them is required.
+        const auto either = [&](const char* fiber_key, const char* contact_key, const Range& range,
+                                const char* unit) {
+            if (const auto v = in.number(t, path, fiber_key, range, unit)) return *v;
+            if (const auto v = in.number(t, path, contact_key, range, unit)) return *v;
+            return in.required_number(t, path, fiber_key, range, unit);  // fails, naming it
+        };
+        m.fiber.Y = either("fiberStiffnessYM", "youngsModulus", positive, "Pa");
+        m.fiber.nu = either("fiberPoissonsRatio", "poissonsRatio", poisson_range, "");
         m.fiber.D_n = in.number(t, path, "fiberNormalDampingRatio", non_negative, "").value_or(0.0);
         m.fiber.D_t =
             in.number(t, path, "fiberTangentialDampingRatio", non_negative, "").value_or(0.0);

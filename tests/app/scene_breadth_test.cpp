@@ -210,3 +210,47 @@ material = "a"
     CHECK((after.linear - before.linear).norm() < 1e-12 * scale);
     CHECK((after.angular - before.angular).norm() < 1e-12 * scale * 0.01);
 }
+
+TEST_CASE("a material of loose spheres needs only the contact's modulus and ratio") {
+    TempDir dir;
+    dir.write("bed.csv", "x,y,z\n0,0,0.01\n");
+    const Scene scene = load_scene(dir.write("scene.toml", R"([simulation]
+duration = 1e-3
+
+[materials.sand]
+density = 2600.0
+youngsModulus = 5e7
+poissonsRatio = 0.25
+
+[materials.straw]
+density = 1000.0
+fiberStiffnessYM = 1e7
+fiberPoissonsRatio = 0.3
+youngsModulus = 2e7
+
+[[spheres]]
+file = "bed.csv"
+material = "sand"
+radius = 1e-3
+)"));
+    REQUIRE(scene.materials.size() == 2);
+    // Each pair defaults to the other: sand's bond modulus is its contact modulus, straw's
+    // contact ratio its bond ratio.
+    CHECK(scene.materials[0].fiber.Y == 5e7);
+    CHECK(scene.materials[0].fiber.nu == 0.25);
+    CHECK(scene.materials[1].contact.E == 2e7);
+    CHECK(scene.materials[1].contact.nu == 0.3);
+    // Neither modulus: the bond's is named as missing.
+    const auto bad = dir.write("bad.toml", R"([simulation]
+duration = 1e-3
+[materials.sand]
+density = 2600.0
+poissonsRatio = 0.25
+[[spheres]]
+file = "bed.csv"
+material = "sand"
+radius = 1e-3
+)");
+    CHECK_THROWS_WITH(load_scene(bad),
+                      Catch::Contains("materials.sand.fiberStiffnessYM: missing required key"));
+}
