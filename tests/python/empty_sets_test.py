@@ -17,7 +17,7 @@ import numpy as np
 from vtkmodules.vtkCommonCore import vtkCommand
 from vtkmodules.vtkIOXML import vtkXMLUnstructuredGridReader
 
-from fiberdem_test import check, main, run, scratch
+from fiberdem_test import check, main, run, scratch, x_server_lost
 from png_image import read_png
 
 R, S0, S_MAX, V = 0.5e-3, 1.0e-3, 1.1e-3, 5.0
@@ -107,7 +107,7 @@ def render(source, out, png):
         p = subprocess.run(["xvfb-run", "-a", "pvbatch", str(source / "paraview/render.py"),
                             str(out), "--out", str(png), "--size", "400", "300"],
                            capture_output=True, text=True, timeout=600)
-        if p.returncode == 0 or "bad X server connection" not in p.stderr:
+        if p.returncode == 0 or not x_server_lost(p.stderr):
             break
     check(p.returncode == 0 and png.is_file(),
           f"render.py failed on {out} ({p.returncode}):\n{p.stdout}{p.stderr[-3000:]}")

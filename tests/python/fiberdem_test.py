@@ -29,6 +29,14 @@ def read_csv(path):
     return [{k: float(v) for k, v in r.items()} for r in rows]
 
 
+def x_server_lost(stderr):
+    """Whether a ParaView program under xvfb-run failed for its X server, not for its work: the
+    connection lost, or the render window not made (pvbatch aborts in CreateVTKObjects). Both
+    happen now and then on a busy machine; a second try on a fresh server passes."""
+    return ("bad X server connection" in stderr or
+            ("SIGABRT" in stderr and "vtkSMRenderViewProxy::CreateVTKObjects" in stderr))
+
+
 def scratch():
     return tempfile.TemporaryDirectory(prefix="fiberdem-test-")
 

@@ -17,7 +17,7 @@ import subprocess
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
-from fiberdem_test import check, main, run, scratch
+from fiberdem_test import check, main, run, scratch, x_server_lost
 
 STEPS = 3000
 X_RETRIES = 3  # a busy machine now and then loses the connection to a fresh Xvfb
@@ -81,7 +81,7 @@ def test(exe, source):
         for _ in range(X_RETRIES):
             p = subprocess.run(["xvfb-run", "-a", "paraview", f"--script={script}", "--exit"],
                                capture_output=True, text=True, cwd=tmp, env=env, timeout=600)
-            if "bad X server connection" not in p.stderr:
+            if p.returncode == 0 or not x_server_lost(p.stderr):
                 break
         report = [line for line in p.stdout.splitlines() if line.startswith("open_in_paraview")]
         print("\n".join(report))
@@ -108,7 +108,7 @@ def test(exe, source):
             p = subprocess.run(["xvfb-run", "-a", "pvpython", str(tmp / "count_glyphs.py"),
                                 str(source / "paraview"), str(out)],
                                capture_output=True, text=True, cwd=tmp, timeout=600)
-            if "bad X server connection" not in p.stderr:
+            if p.returncode == 0 or not x_server_lost(p.stderr):
                 break
         check(p.returncode == 0, f"count_glyphs.py failed ({p.returncode}):\n{p.stdout}"
               f"{p.stderr[-3000:]}")

@@ -16,7 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
-from fiberdem_test import check, main, run, scratch
+from fiberdem_test import check, main, run, scratch, x_server_lost
 from png_image import png_size, read_png
 
 STEPS = 3000
@@ -61,7 +61,7 @@ def paraview(tool, *args):
     for _ in range(X_RETRIES):
         p = subprocess.run(["xvfb-run", "-a", tool, *map(str, args)], capture_output=True,
                            text=True, timeout=600)
-        if p.returncode == 0 or "bad X server connection" not in p.stderr:
+        if p.returncode == 0 or not x_server_lost(p.stderr):
             break
     return p.returncode, p.stdout, p.stderr
 
