@@ -30,6 +30,7 @@ add_library(fiberdem_app STATIC
   output/pvd_collection.cpp
   output/series_writer.cpp
   output/output_thread.cpp
+  output/breaks_csv.cpp
   output/energy_csv.cpp
   verify/verify.cpp
   verify/verify_case.cpp

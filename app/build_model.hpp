@@ -59,6 +59,10 @@ inline constexpr double wall_overlap_limit = 0.01;
 /// naming the fiber, the sphere and the wall; adds a note for smaller overlaps.
 void check_wall_overlaps(const Scene& scene, Model& model);
 
+/// True when some bond can break by its strength (a material sets fiberTensileStrength or
+/// fiberShearStrength): the bond term checks them and energy.csv counts the breaks by cause.
+bool bond_strengths(const Model& model);
+
 /// The force terms of the scene, each only when needed: bonds when there are any, gravity when
 /// g != 0, sphere–sphere contacts when two unbonded spheres can meet (sphere_contacts_needed),
 /// plane and rectangle walls, mesh walls when there are any. The terms reference model.bonds.

@@ -14,6 +14,7 @@
 
 #include "app/build_model.hpp"
 #include "app/checkpoint.hpp"
+#include "app/output/breaks_csv.hpp"
 #include "app/output/energy_csv.hpp"
 #include "app/output/output_thread.hpp"
 #include "app/output/run_folder.hpp"
@@ -255,6 +256,11 @@ RunStatus run_planned(const RunOptions& opt, const OutFolder& plan,
     for (std::size_t w = 0; w < scene.walls.size(); ++w)
         for (const char* axis : {"x", "y", "z"})
             all_columns.push_back("wall_" + std::to_string(w) + "_force_" + axis);
+    // With strengths, the breaks by cause (BreakCause), counted since t = 0.
+    const bool strengths = bond_strengths(model);
+    if (strengths)
+        for (const char* c : {"broken_stretch", "broken_tension", "broken_shear"})
+            all_columns.push_back(c);
     const ContactObservers contact_terms(sim);
     // A resume's outputs: those up to its checkpoint (a kill after it leaves later ones, dropped
     // here so that the series has neither duplicates nor holes).
@@ -268,6 +274,17 @@ RunStatus run_planned(const RunOptions& opt, const OutFolder& plan,
     EnergyCsv csv = resume ? EnergyCsv::continued(dir / "energy.csv", all_columns,
                                                   static_cast<double>(first_step))
                            : EnergyCsv(dir / "energy.csv", all_columns);
+    // Every bond that breaks, as found (the first evaluation's at step 0).
+    std::optional<BreaksCsv> breaks_csv;
+    if (model.bonds.size() > 0)
+        breaks_csv = resume
+                         ? BreaksCsv::continued(dir / "breaks.csv", static_cast<double>(first_step))
+                         : BreaksCsv(dir / "breaks.csv");
+    const auto record_breaks = [&]() {
+        if (!model.bonds.breaks.empty())
+            breaks_csv->rows(sim.steps(), model.bonds.take_breaks(), model.bonds, sim.particles());
+    };
+    record_breaks();
 
     nlohmann::json info;
     if (resume) info = resume->info;
@@ -346,6 +363,9 @@ RunStatus run_planned(const RunOptions& opt, const OutFolder& plan,
         row.push_back(e.work);
         for (const Vec3& f : contact_terms.wall_forces(scene))
             row.insert(row.end(), {f.x(), f.y(), f.z()});
+        if (strengths)
+            for (const std::uint64_t n : model.bonds.broken_by)
+                row.push_back(static_cast<double>(n));
         csv.row(row);
         output_seconds += seconds_since(t0);
     };
@@ -412,6 +432,7 @@ RunStatus run_planned(const RunOptions& opt, const OutFolder& plan,
             status = RunStatus::diverged;
             break;
         }
+        record_breaks();
         if (s % output_every == 0) {
             output();
             last_output_step = s;

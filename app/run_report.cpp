@@ -1,6 +1,7 @@
 #include "app/run_report.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <ostream>
 #include <sstream>
@@ -51,6 +52,13 @@ nlohmann::json scene_json(const Scene& s) {
                                   {"poissonsRatio", m.contact.nu},
                                   {"coefficientRestitution", m.contact.e},
                                   {"coefficientFriction", m.contact.mu}};
+    // Only the keys given: a scene without them reports (and hashes) as before.
+    for (const auto& m : s.materials) {
+        if (std::isfinite(m.fiber.sigma_t))
+            j["materials"][m.name]["fiberTensileStrength"] = m.fiber.sigma_t;
+        if (std::isfinite(m.fiber.tau_s))
+            j["materials"][m.name]["fiberShearStrength"] = m.fiber.tau_s;
+    }
     for (const auto& f : s.fibers) {
         j["fibers"].push_back({{"file", f.file.string()},
                                {"material", s.materials[f.material].name},

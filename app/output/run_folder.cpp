@@ -97,7 +97,8 @@ bool is_mount_point(const fs::path& dir) {
 }  // namespace
 
 bool is_run_output_name(std::string_view name) {
-    if (name == "run.json" || name == "energy.csv" || name == "walls.vtu") return true;
+    if (name == "run.json" || name == "energy.csv" || name == "breaks.csv") return true;
+    if (name == "walls.vtu") return true;
     if (name == "particles.pvd" || name == "bonds.pvd" || name == "walls.pvd") return true;
     if (ends_with(name, ".tmp")) return true;  // a write cut off by a crash
     if (starts_with(name, "checkpoint")) return true;

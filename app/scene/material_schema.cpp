@@ -34,6 +34,11 @@ std::vector<MaterialSpec> read_materials(const TomlReader& in, const toml::table
         m.contact.e =
             in.number(t, path, "coefficientRestitution", fraction_range, "").value_or(0.5);
         m.contact.mu = in.number(t, path, "coefficientFriction", non_negative, "").value_or(0.5);
+        // Beam strengths (docs/bond_model.md): absent, a bond breaks only beyond maxDistanceBond.
+        if (const auto v = in.number(t, path, "fiberTensileStrength", positive, "Pa"))
+            m.fiber.sigma_t = *v;
+        if (const auto v = in.number(t, path, "fiberShearStrength", positive, "Pa"))
+            m.fiber.tau_s = *v;
         materials.push_back(m);
     }
     return materials;

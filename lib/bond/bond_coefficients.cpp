@@ -1,5 +1,6 @@
 #include "lib/bond/bond_coefficients.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "lib/math.hpp"
@@ -23,6 +24,9 @@ BondCoefficients BondCoefficients::from_materials(const BondSphere& i, const Bon
     c.I_area = pi * sqr(sqr(c.r_star)) / 4.0;
     const double J_area = 2.0 * c.I_area;
     c.s_max = s_max;
+    // The weaker material governs, whichever sphere is called i.
+    c.tensile_strength = std::min(a.sigma_t, b.sigma_t);
+    c.shear_strength = std::min(a.tau_s, b.tau_s);
 
     // k = K / s_0 for K = Y* A, G* A, Y* I, G* J.
     BondScales& k = c.scales;

@@ -4,6 +4,7 @@
 // stiffness and damping follow from the set and s_0 (BondScalesOf::at), in the bond kernel.
 
 #include <cmath>
+#include <limits>
 
 namespace fiberdem {
 
@@ -13,6 +14,10 @@ struct FiberMaterial {
     double nu;   ///< fiberPoissonsRatio [-], in [0, 0.5)
     double D_n;  ///< fiberNormalDampingRatio [-]
     double D_t;  ///< fiberTangentialDampingRatio [-]
+    /// fiberTensileStrength [Pa]: a bond breaks when its beam stress reaches it (infinite: off).
+    double sigma_t = std::numeric_limits<double>::infinity();
+    /// fiberShearStrength [Pa]: a bond breaks when its shear stress reaches it (infinite: off).
+    double tau_s = std::numeric_limits<double>::infinity();
 };
 
 /// One bond end as far as the coefficients are concerned.
@@ -75,6 +80,14 @@ struct BondCoefficients {
     double I_star;  ///< effective rotational inertia [kg m^2]
     double A;       ///< bond cross-section [m^2]
     double I_area;  ///< second moment of area pi r*^4/4 [m^4]
+    /// Beam strengths (Potyondy & Cundall 2004): the weaker material's [Pa]; infinite: off.
+    double tensile_strength = std::numeric_limits<double>::infinity();
+    double shear_strength = std::numeric_limits<double>::infinity();
+
+    /// True when a strength is finite: the bond can break before s > s_max.
+    bool has_strength() const {
+        return std::isfinite(tensile_strength) || std::isfinite(shear_strength);
+    }
 
     /// DESIGN.md §3: Y*, G*, A = pi r*^2, the beam terms, and the scales of k = Y* A / s_0 and
     /// d = 2 D sqrt(k m*).

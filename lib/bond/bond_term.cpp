@@ -65,14 +65,14 @@ class BondSink {
         sum.dissipation += dissipation;
     }
     void count_scalar() { ++scalar_; }
-    /// A bond that breaks (s > s_max): marked after the loop, and the energy it held booked as
-    /// released (rare: the scalar kernel, whatever the lanes). Verlet's half kicks applied its
-    /// force up to the middle of the step that ends here: it held the mean of its energy in this
-    /// state and in the last one (x - v dt, turned back by omega dt), to O(dt^2).
-    void breaks(std::size_t b) {
+    /// A bond that breaks (beyond s_max, or by its strength): marked after the loop, and the
+    /// energy it held booked as released (rare: the scalar kernel, whatever the lanes). Verlet's
+    /// half kicks applied its force up to the middle of the step that ends here: it held the
+    /// mean of its energy in this state and in the last one (x - v dt, turned back by omega dt),
+    /// to O(dt^2).
+    void breaks(std::size_t b, BreakCause cause) {
         const std::int32_t lo = std::min(bonds_.i[b], bonds_.j[b]);
         if (!own_.holds(lo)) return;
-        broken_.push_back(static_cast<std::uint32_t>(b));
         BondCoefficients c = bonds_.coeff(b);
         c.s_max = std::numeric_limits<double>::infinity();
         const BondEnds now = gather(p_, bonds_.i[b], bonds_.j[b]);
@@ -86,7 +86,11 @@ class BondSink {
             return bending_ ? evaluate<true, false, false>(c, bonds_.rest(b), e).energy
                             : evaluate<false, false, false>(c, bonds_.rest(b), e).energy;
         };
-        block_sum(lo).released += 0.5 * (energy(now) + energy(last));
+        const double released = 0.5 * (energy(now) + energy(last));
+        block_sum(lo).released += released;
+        const double f_i = bonds_.rest(b).f_i;
+        broken_.push_back(BondBreak{out_.time, static_cast<std::uint32_t>(b), cause,
+                                    now.x_i + f_i * (now.x_j - now.x_i), released});
     }
 
   private:
@@ -112,7 +116,7 @@ class BondSink {
     ForceTorque& ft_;
     OwnSpheres own_;
     BondPartials& out_;
-    std::vector<std::uint32_t>& broken_;
+    std::vector<BondBreak>& broken_;
     std::uint64_t& scalar_out_;
     std::size_t block_ = none;
     TermEnergy sum_;
@@ -126,16 +130,28 @@ class BondSink {
 /// Which, depends on the bond's index only, so that every thread that evaluates a bond gets the
 /// same bits. The results go bond by bond, in bond order, to the sink. Bonds are only read: one
 /// that breaks is reported to the sink and marked after the loop (BondPartials::apply_breaks).
-template <bool Bending, bool Damping, class L>
+template <bool Bending, bool Damping, bool Strength, class L>
 [[gnu::always_inline]] inline void bond_groups_of(const Particles& p, const Bonds& bonds,
                                                   std::size_t g_begin, std::size_t g_end,
                                                   BondSink& sink) {
+    // Strength: whether the elastic loads of bond b reach its strengths, and how.
+    auto too_strong = [&](std::size_t b, double tension, double shear, double bending,
+                          double twist) {
+        if constexpr (Strength) {
+            const int cause = strength_break(bonds.coeff(b), tension, shear, bending, twist);
+            if (cause >= 0) sink.breaks(b, static_cast<BreakCause>(cause));
+            return cause >= 0;
+        } else {
+            return false;
+        }
+    };
     auto one = [&](std::size_t b) {
         if (!bonds.intact[b]) return;
         sink.count_scalar();
-        const BondResult r = evaluate<Bending, Damping, false>(bonds.coeff(b), bonds.rest(b),
-                                                               gather(p, bonds.i[b], bonds.j[b]));
-        if (r.broken) return sink.breaks(b);
+        const BondResult r = evaluate<Bending, Damping, false, double, Strength>(
+            bonds.coeff(b), bonds.rest(b), gather(p, bonds.i[b], bonds.j[b]));
+        if (r.broken) return sink.breaks(b, BreakCause::stretch);
+        if (too_strong(b, r.tension, r.shear, r.bending, r.twist)) return;
         sink.add(b, r.force_on_j, r.torque_on_i, r.torque_on_j, r.energy, r.dissipation);
     };
     constexpr std::size_t W = L::width;
@@ -149,16 +165,19 @@ template <bool Bending, bool Damping, class L>
         bool one_kind = true;
         for (std::size_t k = 1; k < W; ++k) one_kind &= bonds.kind[b + k] == bonds.kind[b];
         const BondRestOf<L> rest = rest_in_lanes<L>(bonds, b);
-        const BondResultOf<L> r =
-            evaluate<Bending, Damping, false>(scales_in_lanes<L>(bonds, b, one_kind).at(rest.s_0),
-                                              0.0, rest, ends_in_lanes<L>(p, bonds, b));
+        const BondResultOf<L> r = evaluate<Bending, Damping, false, L, Strength>(
+            scales_in_lanes<L>(bonds, b, one_kind).at(rest.s_0), 0.0, rest,
+            ends_in_lanes<L>(p, bonds, b));
         for (std::size_t k = 0; k < W; ++k) {
             if (!bonds.intact[b + k]) continue;
             const int lane_k = static_cast<int>(k);
             if (r.length[lane_k] > bonds.coeff(b + k).s_max) {
-                sink.breaks(b + k);
+                sink.breaks(b + k, BreakCause::stretch);
                 continue;
             }
+            if (too_strong(b + k, r.tension[lane_k], r.shear[lane_k], r.bending[lane_k],
+                           r.twist[lane_k]))
+                continue;
             sink.add(b + k, lane(r.force_on_j, lane_k), lane(r.torque_on_i, lane_k),
                      lane(r.torque_on_j, lane_k), r.energy[lane_k], r.dissipation[lane_k]);
         }
@@ -166,15 +185,15 @@ template <bool Bending, bool Damping, class L>
 }
 
 /// The groups [g_begin, g_end) in the lanes this CPU runs fastest (in_fastest_lanes).
-template <bool Bending, bool Damping>
+template <bool Bending, bool Damping, bool Strength>
 void bond_groups(const Particles& p, const Bonds& bonds, std::size_t g_begin, std::size_t g_end,
                  BondSink& sink) {
     in_fastest_lanes([&]<class L>() FIBERDEM_LANES_LOOP {
-        bond_groups_of<Bending, Damping, L>(p, bonds, g_begin, g_end, sink);
+        bond_groups_of<Bending, Damping, Strength, L>(p, bonds, g_begin, g_end, sink);
     });
 }
 
-template <bool Bending, bool Damping>
+template <bool Bending, bool Damping, bool Strength>
 class CohesionFiberBondTerm final : public ForceTerm, public TermState {
   public:
     explicit CohesionFiberBondTerm(Bonds& bonds) : bonds_(bonds) {}
@@ -185,7 +204,8 @@ class CohesionFiberBondTerm final : public ForceTerm, public TermState {
     std::string describe() const override {
         std::ostringstream s;
         s << bonds_.size() << " bonds: normal + shear" << (Bending ? " + bending + twist" : "")
-          << (Damping ? ", damped" : ", undamped");
+          << (Damping ? ", damped" : ", undamped")
+          << (Strength ? ", breaking at their tensile and shear strengths" : "");
         return s.str();
     }
 
@@ -196,8 +216,10 @@ class CohesionFiberBondTerm final : public ForceTerm, public TermState {
             schedule_ = BondSchedule::of(bonds_, p.size(), ranges);
         partials_.prepare(p.size(), ranges);
         partials_.dt = ctx.dt;
+        partials_.time = ctx.time;
         parallel_ranges(p.size(), [&](const Range& r) {
-            accumulate_bond_forces_range<Bending, Damping>(p, bonds_, schedule_, partials_, ft, r);
+            accumulate_bond_forces_range<Bending, Damping, Strength>(p, bonds_, schedule_,
+                                                                     partials_, ft, r);
         });
         partials_.apply_breaks(bonds_);
         return partials_.energy.total();
@@ -207,11 +229,15 @@ class CohesionFiberBondTerm final : public ForceTerm, public TermState {
         return bond_time_step_limits(p, bonds_, Bending);
     }
 
-    // The intact flags and the count of breaks; the rest states never change in a run.
+    // The intact flags and the count of breaks (by cause, with strengths); the rest states never
+    // change in a run.
     TermState* state() override { return this; }
     void export_state(StateArchive& out, const std::string& prefix) const override {
         out.put(prefix + "intact", bonds_.intact);
         out.put_value<std::uint64_t>(prefix + "broken", bonds_.broken);
+        if constexpr (Strength)
+            out.put(prefix + "broken_by_cause",
+                    std::vector<std::uint64_t>(bonds_.broken_by.begin(), bonds_.broken_by.end()));
     }
     void import_state(const StateArchive& in, const std::string& prefix) override {
         bonds_.intact = in.get<std::uint8_t>(prefix + "intact", bonds_.size());
@@ -219,6 +245,14 @@ class CohesionFiberBondTerm final : public ForceTerm, public TermState {
         if (bonds_.broken != bonds_.size() - bonds_.count_intact())
             throw StateError("state array \"" + prefix + "broken\" does not count the bonds " +
                              "that \"" + prefix + "intact\" marks broken");
+        bonds_.broken_by = {};
+        if constexpr (Strength) {
+            const auto by = in.get<std::uint64_t>(prefix + "broken_by_cause", break_causes);
+            std::copy(by.begin(), by.end(), bonds_.broken_by.begin());
+        } else {
+            bonds_.broken_by[static_cast<int>(BreakCause::stretch)] = bonds_.broken;
+        }
+        bonds_.breaks.clear();  // those of the evaluation before the import
     }
 
   private:
@@ -238,7 +272,11 @@ void BondPartials::prepare(std::size_t spheres, std::size_t ranges) {
 
 void BondPartials::apply_breaks(Bonds& bonds) {
     for (auto& list : broken) {
-        for (const std::uint32_t b : list) bonds.mark_broken(b);
+        for (const BondBreak& b : list) {
+            bonds.mark_broken(b.bond);
+            ++bonds.broken_by[static_cast<int>(b.cause)];
+            bonds.breaks.push_back(b);
+        }
         list.clear();
     }
     for (std::uint64_t& n : scalar) {
@@ -247,7 +285,7 @@ void BondPartials::apply_breaks(Bonds& bonds) {
     }
 }
 
-template <bool Bending, bool Damping>
+template <bool Bending, bool Damping, bool Strength>
 void accumulate_bond_forces_range(const Particles& p, const Bonds& bonds,
                                   const BondSchedule& schedule, BondPartials& out, ForceTorque& ft,
                                   const Range& range) {
@@ -256,36 +294,56 @@ void accumulate_bond_forces_range(const Particles& p, const Bonds& bonds,
                              static_cast<std::uint32_t>(range.end - range.begin)},
                   out, range.index);
     for (const auto& [g_begin, g_end] : schedule.runs[range.index])
-        bond_groups<Bending, Damping>(p, bonds, g_begin, g_end, sink);
+        bond_groups<Bending, Damping, Strength>(p, bonds, g_begin, g_end, sink);
 }
 
-template <bool Bending, bool Damping>
-TermEnergy accumulate_bond_forces(const Particles& p, Bonds& bonds, ForceTorque& ft) {
+template <bool Bending, bool Damping, bool Strength>
+TermEnergy accumulate_bond_forces(const Particles& p, Bonds& bonds, ForceTorque& ft, double time) {
     const std::size_t ranges = range_count(p.size());
     const BondSchedule schedule = BondSchedule::of(bonds, p.size(), ranges);
     BondPartials out;
     out.prepare(p.size(), ranges);
+    out.time = time;
     parallel_ranges(p.size(), [&](const Range& r) {
-        accumulate_bond_forces_range<Bending, Damping>(p, bonds, schedule, out, ft, r);
+        accumulate_bond_forces_range<Bending, Damping, Strength>(p, bonds, schedule, out, ft, r);
     });
     out.apply_breaks(bonds);
     return out.energy.total();
 }
 
-template TermEnergy accumulate_bond_forces<false, false>(const Particles&, Bonds&, ForceTorque&);
-template TermEnergy accumulate_bond_forces<false, true>(const Particles&, Bonds&, ForceTorque&);
-template TermEnergy accumulate_bond_forces<true, false>(const Particles&, Bonds&, ForceTorque&);
-template TermEnergy accumulate_bond_forces<true, true>(const Particles&, Bonds&, ForceTorque&);
+#define FIBERDEM_BOND_VARIANT(B, D, S)                                                          \
+    template TermEnergy accumulate_bond_forces<B, D, S>(const Particles&, Bonds&, ForceTorque&, \
+                                                        double);
+FIBERDEM_BOND_VARIANT(false, false, false)
+FIBERDEM_BOND_VARIANT(false, true, false)
+FIBERDEM_BOND_VARIANT(true, false, false)
+FIBERDEM_BOND_VARIANT(true, true, false)
+FIBERDEM_BOND_VARIANT(false, false, true)
+FIBERDEM_BOND_VARIANT(false, true, true)
+FIBERDEM_BOND_VARIANT(true, false, true)
+FIBERDEM_BOND_VARIANT(true, true, true)
+#undef FIBERDEM_BOND_VARIANT
 
 int bond_lane_width() {
     return in_fastest_lanes([]<class L>() FIBERDEM_LANES_LOOP { return L::width; });
 }
 
-std::unique_ptr<ForceTerm> make_bond_term(Bonds& bonds, bool bending, bool damping) {
-    if (bending && damping) return std::make_unique<CohesionFiberBondTerm<true, true>>(bonds);
-    if (bending) return std::make_unique<CohesionFiberBondTerm<true, false>>(bonds);
-    if (damping) return std::make_unique<CohesionFiberBondTerm<false, true>>(bonds);
-    return std::make_unique<CohesionFiberBondTerm<false, false>>(bonds);
+namespace {
+
+template <bool Strength>
+std::unique_ptr<ForceTerm> bond_term_of(Bonds& bonds, bool bending, bool damping) {
+    if (bending && damping)
+        return std::make_unique<CohesionFiberBondTerm<true, true, Strength>>(bonds);
+    if (bending) return std::make_unique<CohesionFiberBondTerm<true, false, Strength>>(bonds);
+    if (damping) return std::make_unique<CohesionFiberBondTerm<false, true, Strength>>(bonds);
+    return std::make_unique<CohesionFiberBondTerm<false, false, Strength>>(bonds);
+}
+
+}  // namespace
+
+std::unique_ptr<ForceTerm> make_bond_term(Bonds& bonds, bool bending, bool damping, bool strength) {
+    return strength ? bond_term_of<true>(bonds, bending, damping)
+                    : bond_term_of<false>(bonds, bending, damping);
 }
 
 BondObservables observe_bonds(const Particles& p, const Bonds& bonds, bool bending) {

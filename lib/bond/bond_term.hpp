@@ -18,13 +18,15 @@ namespace fiberdem {
 /// every range reads the same intact flags during it, and its count of scalar evaluations.
 struct BondPartials {
     BlockSums<TermEnergy> energy;  ///< total(): the energy, in block order
-    std::vector<std::vector<std::uint32_t>> broken;
+    std::vector<std::vector<BondBreak>> broken;
     std::vector<std::uint64_t> scalar;  ///< per range: bonds evaluated outside the lanes
-    double dt = 0.0;  ///< the step that led to this state [s], for the energy of a break
+    double dt = 0.0;    ///< the step that led to this state [s], for the energy of a break
+    double time = 0.0;  ///< of this state [s], for the record of a break
 
     /// Before the loop: zeroes the sums for `spheres` spheres and `ranges` ranges.
     void prepare(std::size_t spheres, std::size_t ranges);
-    /// After the loop: marks the bonds that broke in it and adds the scalar evaluations to
+    /// After the loop: marks the bonds that broke in it, counts them by cause, appends them to
+    /// Bonds::breaks in range order, and adds the scalar evaluations to
     /// Bonds::scalar_evaluations.
     void apply_breaks(Bonds& bonds);
 };
@@ -32,23 +34,27 @@ struct BondPartials {
 /// One range of spheres: the bonds that touch its spheres (schedule, made for this split),
 /// with only its own spheres' forces added into ft. Reads the bonds only. Cost per bond: one
 /// evaluate (about 250 flops with bending and damping), 2 gathers, 2 scatters; twice for the
-/// few bonds across two ranges.
-template <bool Bending, bool Damping>
+/// few bonds across two ranges. Strength: the bonds' coefficient sets may carry beam strengths
+/// (BondCoefficients::has_strength), checked on every bond.
+template <bool Bending, bool Damping, bool Strength = false>
 void accumulate_bond_forces_range(const Particles& p, const Bonds& bonds,
                                   const BondSchedule& schedule, BondPartials& out, ForceTorque& ft,
                                   const Range& range);
 
 /// Adds every intact bond's forces into ft and marks the bonds that break as broken, on the
 /// threads of lib/parallel.hpp (the term's compute, tests). Returns the energy.
-template <bool Bending, bool Damping>
-TermEnergy accumulate_bond_forces(const Particles& p, Bonds& bonds, ForceTorque& ft);
+template <bool Bending, bool Damping, bool Strength = false>
+TermEnergy accumulate_bond_forces(const Particles& p, Bonds& bonds, ForceTorque& ft,
+                                  double time = 0.0);
 
 /// The bonds the loop evaluates at once in lanes on this CPU (4, or 8 with AVX-512): all but the
 /// last bonds.size() % this many bonds take the lanes.
 int bond_lane_width();
 
-/// The cohesion fiber bond term for the given variant; holds (not owns) the bonds.
-std::unique_ptr<ForceTerm> make_bond_term(Bonds& bonds, bool bending, bool damping);
+/// The cohesion fiber bond term for the given variant; holds (not owns) the bonds. strength:
+/// check the beam strengths too (some coefficient set has_strength).
+std::unique_ptr<ForceTerm> make_bond_term(Bonds& bonds, bool bending, bool damping,
+                                          bool strength = false);
 
 /// Per-bond forces, moments and strain of the intact bonds, for output.
 BondObservables observe_bonds(const Particles& p, const Bonds& bonds, bool bending);

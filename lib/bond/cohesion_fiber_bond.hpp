@@ -15,6 +15,7 @@
 // and the relative angular velocity (bending, twist): it vanishes for any rigid motion, always
 // dissipates, and conserves both momenta exactly.
 
+#include <cstdint>
 #include <type_traits>
 
 #include "lib/bond/bond_coefficients.hpp"
@@ -64,6 +65,11 @@ struct BondResultOf {
     double twist_moment = 0.0;    ///< elastic moment on j about the axis [N m] (Observe)
     double strain = 0.0;          ///< (s - s_0) / s_0 [-] (Observe)
     bool broken = false;          ///< s > s_max: no force, the bond is gone for good
+    // The elastic springs' loads (Stress only): what the beam strength criterion reads.
+    S tension = 0.0;  ///< k_n (s - s_0), positive = tension [N]
+    S shear = 0.0;    ///< |k_t s_t| [N]
+    S bending = 0.0;  ///< |elastic moment on j perpendicular to the axis| [N m]
+    S twist = 0.0;    ///< |elastic moment on j about the axis| [N m]
 };
 using BondResult = BondResultOf<double>;
 
@@ -73,8 +79,9 @@ using BondResult = BondResultOf<double>;
 /// output-only quantities (strain, shear force, moments), which the time loop skips. Always
 /// inlined into the bond loop, so that the result never goes through memory.
 /// k: the bond's stiffness and damping (BondScalesOf::at of its rest length); s_max: its
-/// breaking length (S = double only).
-template <bool Bending, bool Damping, bool Observe = true, class S = double>
+/// breaking length (S = double only). Stress adds the elastic loads that the strength criterion
+/// reads (tension, shear, bending, twist), branch-free in lanes too.
+template <bool Bending, bool Damping, bool Observe = true, class S = double, bool Stress = false>
 [[gnu::always_inline]] inline BondResultOf<S> evaluate(const BondStiffnessOf<S>& c, double s_max,
                                                        const BondRestOf<S>& rest,
                                                        const BondEndsOf<S>& e) {
@@ -115,6 +122,10 @@ template <bool Bending, bool Damping, bool Observe = true, class S = double>
     out.torque_on_i = A_i.cross(k_t_s_t);
     out.torque_on_j = k_t_s_t.cross(A_j);
     out.energy += S(0.5) * k_t_s_t.dot(s_t);
+    if constexpr (Stress) {
+        out.tension = -F_n;
+        out.shear = sqrt(k_t_s_t.squaredNorm());
+    }
 
     if constexpr (Bending) {
         // Deviation of the relative rotation from its rest value, as a world-frame rotation.
@@ -135,6 +146,13 @@ template <bool Bending, bool Damping, bool Observe = true, class S = double>
         const V torque_rot_i = S(0.5) * (w_g - v_x_g) - k_tw_b_v_t * t.cross(v);
         out.torque_on_i += torque_rot_i;
         out.torque_on_j += torque_rot_j;
+        if constexpr (Stress) {
+            // |M|^2 - M_tw^2 >= 0 up to round-off, which the guard keeps from the square root.
+            const S m_tw = torque_rot_j.dot(t);
+            const S m_b2 = torque_rot_j.squaredNorm() - m_tw * m_tw;
+            out.twist = sqrt(m_tw * m_tw);
+            out.bending = sqrt(if_greater(m_b2, S(0.0), m_b2, S(0.0)));
+        }
         if constexpr (Observe && scalar) {
             out.twist_moment = torque_rot_j.dot(t);
             out.bending_moment = (torque_rot_j - out.twist_moment * t).norm();
@@ -181,14 +199,33 @@ template <bool Bending, bool Damping, bool Observe = true, class S = double>
 }
 
 /// The same for one bond, or W bonds of one coefficient set, from the set and the rest length.
-template <bool Bending, bool Damping, bool Observe = true, class S = double>
+template <bool Bending, bool Damping, bool Observe = true, class S = double, bool Stress = false>
 [[gnu::always_inline]] inline BondResultOf<S> evaluate(const BondCoefficients& c,
                                                        const BondRestOf<S>& rest,
                                                        const BondEndsOf<S>& e) {
     const BondScales& k = c.scales;
     const BondScalesOf<S> scales{S(k.Y_A), S(k.G_A), S(k.Y_I), S(k.G_J),
                                  S(k.C_n), S(k.C_t), S(k.C_b), S(k.C_tw)};
-    return evaluate<Bending, Damping, Observe, S>(scales.at(rest.s_0), c.s_max, rest, e);
+    return evaluate<Bending, Damping, Observe, S, Stress>(scales.at(rest.s_0), c.s_max, rest, e);
+}
+
+/// How a bond broke: beyond maxDistanceBond, or by the beam criterion in tension or shear.
+enum class BreakCause : std::uint8_t { stretch = 0, tension = 1, shear = 2 };
+inline constexpr int break_causes = 3;
+inline const char* name(BreakCause c) {
+    return c == BreakCause::stretch ? "stretch" : c == BreakCause::tension ? "tension" : "shear";
+}
+
+/// The beam criterion of Potyondy & Cundall (2004) on the elastic loads of a Stress evaluation:
+/// sigma = T/A + |M_b| r*/I, tau = |F_t|/A + |M_tw| r*/J (J = 2I). Tension when sigma >=
+/// sigma_t, else shear when tau >= tau_s, else nothing (-1).
+inline int strength_break(const BondCoefficients& c, double tension, double shear, double bending,
+                          double twist) {
+    const double sigma = tension / c.A + bending * c.r_star / c.I_area;
+    const double tau = shear / c.A + twist * c.r_star / (2.0 * c.I_area);
+    if (sigma >= c.tensile_strength) return static_cast<int>(BreakCause::tension);
+    if (tau >= c.shear_strength) return static_cast<int>(BreakCause::shear);
+    return -1;
 }
 
 /// Rest state for a bond created now (keep_original_shape on): zero force and torque exactly.

@@ -11,7 +11,8 @@ bool same_kind(const BondCoefficients& a, const BondCoefficients& b) {
     return x.Y_A == y.Y_A && x.G_A == y.G_A && x.Y_I == y.Y_I && x.G_J == y.G_J && x.C_n == y.C_n &&
            x.C_t == y.C_t && x.C_b == y.C_b && x.C_tw == y.C_tw && a.s_max == b.s_max &&
            a.Y_star == b.Y_star && a.G_star == b.G_star && a.r_star == b.r_star &&
-           a.m_star == b.m_star && a.I_star == b.I_star && a.A == b.A && a.I_area == b.I_area;
+           a.m_star == b.m_star && a.I_star == b.I_star && a.A == b.A && a.I_area == b.I_area &&
+           a.tensile_strength == b.tensile_strength && a.shear_strength == b.shear_strength;
 }
 
 /// Index of an entry of `table` that `same` finds equal to x among the last few (appended

@@ -7,9 +7,11 @@
 // That keeps the hot loop's working set to the sphere indices and the rest lengths, and the bond
 // loop's lanes (lib/bond/bond_term.cpp) take every bond, whatever its rest length.
 
+#include <array>
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "lib/bond/bond_coefficients.hpp"
@@ -30,6 +32,15 @@ struct BondShape {
     }
 };
 
+/// One bond that broke, as the bond term found it.
+struct BondBreak {
+    double time = 0.0;  ///< of the state in which it was found broken [s]
+    std::uint32_t bond = 0;
+    BreakCause cause = BreakCause::stretch;
+    Vec3 position = Vec3::Zero();  ///< the centre-line contact point x_i + f_i (x_j - x_i) [m]
+    double energy = 0.0;           ///< the elastic energy it held, released [J]
+};
+
 struct Bonds {
     std::vector<std::int32_t> i;
     std::vector<std::int32_t> j;
@@ -40,6 +51,10 @@ struct Bonds {
     std::vector<BondCoefficients> kinds;  ///< coefficient sets, one per material pair and radii
     std::vector<std::uint8_t> intact;     ///< 0 once broken; never restored
     std::size_t broken = 0;               ///< bonds broken so far (mark_broken counts them)
+    /// Of those, how many by each cause (BreakCause), counted by the bond term.
+    std::array<std::uint64_t, break_causes> broken_by{};
+    /// The breaks since the output last took them (take_breaks), in the order found.
+    std::vector<BondBreak> breaks;
     /// Bond evaluations outside the lanes so far (the bond term counts them): the last
     /// bonds.size() % W bonds, W the lane width, per evaluation of the term.
     std::uint64_t scalar_evaluations = 0;
@@ -51,6 +66,9 @@ struct Bonds {
     }
 
     std::size_t size() const { return i.size(); }
+
+    /// The breaks recorded since the last call; the record is left empty.
+    std::vector<BondBreak> take_breaks() { return std::exchange(breaks, {}); }
 
     /// Gives back the arrays' growth reserve once the bonds are all added (as
     /// Particles::shrink_to_fit).

@@ -48,12 +48,12 @@ std::string refusal(const fs::path& out, const fs::path& scene, bool overwrite) 
 }  // namespace
 
 TEST_CASE("run folder: the names a run writes, and nothing else", "[run_folder]") {
-    for (const char* name : {"run.json", "energy.csv", "particles.pvd", "bonds.pvd", "walls.pvd",
-                             "walls.vtu", "particles_000000.vtu", "bonds_1234567.vtu",
+    for (const char* name : {"run.json", "energy.csv", "breaks.csv", "particles.pvd", "bonds.pvd",
+                             "walls.pvd", "walls.vtu", "particles_000000.vtu", "bonds_1234567.vtu",
                              "walls_000010.vtu", "run.json.tmp", "checkpoint.bin"})
         CHECK(is_run_output_name(name));
     for (const char* name : {"thesis.tex", "particles_.vtu", "particles_00a0.vtu", "notes.txt",
-                             "scene.toml", "bonds_000000.vtu.bak"})
+                             "scene.toml", "bonds_000000.vtu.bak", "breaks.csv.bak"})
         CHECK_FALSE(is_run_output_name(name));
 }
 

@@ -3,6 +3,7 @@ set(FIBERDEM_PY_TESTS
   run_outputs_test
   bad_input_test
   breakage_test
+  strength_test
   empty_sets_test
   output_files_test
   examples_run_test

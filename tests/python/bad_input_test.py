@@ -49,6 +49,12 @@ CASES = [
      STRAIGHT, ["overlap"]),
     ("Poisson ratio out of range", scene(GOOD_FIBER).replace("0.3", "0.7"), STRAIGHT,
      ["fiberPoissonsRatio", "0.7", "[0, 0.5)"]),
+    ("negative tensile strength",
+     scene(GOOD_FIBER).replace("fiberPoissonsRatio = 0.3", "fiberPoissonsRatio = 0.3\nfiberTensileStrength = -1.0e5"),
+     STRAIGHT, ["materials.straw.fiberTensileStrength", "-100000", "> 0"]),
+    ("infinite shear strength",
+     scene(GOOD_FIBER).replace("fiberPoissonsRatio = 0.3", "fiberPoissonsRatio = 0.3\nfiberShearStrength = inf"),
+     STRAIGHT, ["materials.straw.fiberShearStrength", "finite"]),
     ("TOML syntax error", scene(GOOD_FIBER) + "\nthis is not toml\n", STRAIGHT, ["syntax"]),
 ]
 
