@@ -356,11 +356,16 @@ bool bond_strengths(const Model& model) {
                        [](const BondCoefficients& c) { return c.has_strength(); });
 }
 
+bool plastic_bonds(const Model& model) {
+    return std::any_of(model.bonds.kinds.begin(), model.bonds.kinds.end(),
+                       [](const BondCoefficients& c) { return c.is_plastic(); });
+}
+
 std::vector<std::unique_ptr<ForceTerm>> assemble_terms(const Scene& scene, Model& model) {
     std::vector<std::unique_ptr<ForceTerm>> terms;
     if (model.bonds.size() > 0)
-        terms.push_back(
-            make_bond_term(model.bonds, model.bending, model.damping, bond_strengths(model)));
+        terms.push_back(make_bond_term(model.bonds, model.bending, model.damping,
+                                       bond_strengths(model), plastic_bonds(model)));
     if (scene.simulation.gravity.squaredNorm() > 0.0)
         terms.push_back(std::make_unique<GravityTerm>(scene.simulation.gravity));
     if (scene.simulation.viscous_damping > 0.0)

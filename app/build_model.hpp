@@ -63,6 +63,10 @@ void check_wall_overlaps(const Scene& scene, Model& model);
 /// fiberShearStrength): the bond term checks them and energy.csv counts the breaks by cause.
 bool bond_strengths(const Model& model);
 
+/// True when some bond is plastic (a material sets fiberYieldStress): the bond term caps the
+/// bending and twisting moments and energy.csv books the plastic work.
+bool plastic_bonds(const Model& model);
+
 /// The force terms of the scene, each only when needed: bonds when there are any, gravity when
 /// g != 0, sphere–sphere contacts when two unbonded spheres can meet (sphere_contacts_needed),
 /// plane and rectangle walls, mesh walls when there are any. The terms reference model.bonds.

@@ -261,6 +261,9 @@ RunStatus run_planned(const RunOptions& opt, const OutFolder& plan,
     if (strengths)
         for (const char* c : {"broken_stretch", "broken_tension", "broken_shear"})
             all_columns.push_back(c);
+    // With plastic bonds, the work of their flow since t = 0 (in total).
+    const bool plastic = plastic_bonds(model);
+    if (plastic) all_columns.push_back("plastic_work");
     const ContactObservers contact_terms(sim);
     // A resume's outputs: those up to its checkpoint (a kill after it leaves later ones, dropped
     // here so that the series has neither duplicates nor holes).
@@ -366,6 +369,7 @@ RunStatus run_planned(const RunOptions& opt, const OutFolder& plan,
         if (strengths)
             for (const std::uint64_t n : model.bonds.broken_by)
                 row.push_back(static_cast<double>(n));
+        if (plastic) row.push_back(e.plastic_work);
         csv.row(row);
         output_seconds += seconds_since(t0);
     };

@@ -58,6 +58,8 @@ nlohmann::json scene_json(const Scene& s) {
             j["materials"][m.name]["fiberTensileStrength"] = m.fiber.sigma_t;
         if (std::isfinite(m.fiber.tau_s))
             j["materials"][m.name]["fiberShearStrength"] = m.fiber.tau_s;
+        if (std::isfinite(m.fiber.sigma_y))
+            j["materials"][m.name]["fiberYieldStress"] = m.fiber.sigma_y;
     }
     for (const auto& f : s.fibers) {
         j["fibers"].push_back({{"file", f.file.string()},

@@ -30,6 +30,7 @@ Simulation::Simulation(Particles& p, std::vector<std::unique_ptr<ForceTerm>> ter
     energy_.elastic = e.potential;
     energy_.external = e.external;
     energy_.broken_bonds = e.released;
+    energy_.plastic_work = e.plastic;
     dissipation_power_ = e.dissipation;
     work_power_ = e.work;
     initial_total_ = energy_.total();
@@ -111,6 +112,7 @@ void Simulation::book(const TermEnergy& e, const VelocityVerlet::Motion& motion)
     energy_.external = e.external;
     // A bond that breaks takes its stored energy with it (it is gone, not dissipated).
     energy_.broken_bonds += e.released;
+    energy_.plastic_work += e.plastic;
     // Trapezoidal rule on the dissipation power keeps the balance second order.
     energy_.dissipated += 0.5 * dt_ * (dissipation_power_ + e.dissipation);
     dissipation_power_ = e.dissipation;
@@ -215,12 +217,13 @@ StateArchive Simulation::export_state() const {
     a.put("forces.torque", ft_.torque);
     // The energy balance and the divergence check's references, in one array. A new field of
     // EnergyBalance must join it (and import_state), or a resumed run would lose it.
-    static_assert(sizeof(EnergyBalance) == 6 * sizeof(double));
-    a.put("simulation.energy",
-          std::vector<double>{
-              energy_.kinetic, energy_.elastic, energy_.external, energy_.dissipated, energy_.work,
-              energy_.broken_bonds, dissipation_power_, work_power_, max_wall_work_, initial_total_,
-              initial_internal_, max_external_work_, initial_external_, initial_internal_cm_});
+    static_assert(sizeof(EnergyBalance) == 7 * sizeof(double));
+    a.put(
+        "simulation.energy",
+        std::vector<double>{energy_.kinetic, energy_.elastic, energy_.external, energy_.dissipated,
+                            energy_.work, energy_.broken_bonds, dissipation_power_, work_power_,
+                            max_wall_work_, initial_total_, initial_internal_, max_external_work_,
+                            initial_external_, initial_internal_cm_, energy_.plastic_work});
     a.put_value("simulation.momentum", momentum_);
     for (std::size_t k = 0; k < terms_.size(); ++k)
         if (const TermState* t = terms_[k]->state()) t->export_state(a, term_prefix(k));
@@ -244,7 +247,7 @@ void Simulation::import_state(const StateArchive& in) {
     p_.orientation = in.get<Quat>("particles.orientation", n);
     ft_.force = in.get<Vec3>("forces.force", n);
     ft_.torque = in.get<Vec3>("forces.torque", n);
-    const std::vector<double> e = in.get<double>("simulation.energy", 14);
+    const std::vector<double> e = in.get<double>("simulation.energy", 15);
     energy_.kinetic = e[0];
     energy_.elastic = e[1];
     energy_.external = e[2];
@@ -259,6 +262,7 @@ void Simulation::import_state(const StateArchive& in) {
     max_external_work_ = e[11];
     initial_external_ = e[12];
     initial_internal_cm_ = e[13];
+    energy_.plastic_work = e[14];
     momentum_ = in.get_value<Vec3>("simulation.momentum");
     for (std::size_t k = 0; k < terms_.size(); ++k)
         if (TermState* t = terms_[k]->state()) t->import_state(in, term_prefix(k));

@@ -22,8 +22,12 @@ struct EnergyBalance {
     double dissipated = 0.0;    ///< integrated dissipation since t = 0 [J]
     double work = 0.0;          ///< work done on the spheres by moving walls since t = 0 [J]
     double broken_bonds = 0.0;  ///< energy the bonds stored when they broke, since t = 0 [J]
-    /// Conserved to O(dt^2): kinetic + elastic + external + dissipated + broken_bonds - work.
-    double total() const { return kinetic + elastic + external + dissipated + broken_bonds - work; }
+    double plastic_work = 0.0;  ///< work of the bonds' plastic flow since t = 0 [J]
+    /// Conserved to O(dt^2): kinetic + elastic + external + dissipated + broken_bonds +
+    /// plastic_work - work.
+    double total() const {
+        return kinetic + elastic + external + dissipated + broken_bonds + plastic_work - work;
+    }
 };
 
 struct Momentum {

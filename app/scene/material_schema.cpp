@@ -39,6 +39,9 @@ std::vector<MaterialSpec> read_materials(const TomlReader& in, const toml::table
             m.fiber.sigma_t = *v;
         if (const auto v = in.number(t, path, "fiberShearStrength", positive, "Pa"))
             m.fiber.tau_s = *v;
+        // Elastic-perfectly-plastic bending and twist; absent, the bonds stay elastic.
+        if (const auto v = in.number(t, path, "fiberYieldStress", positive, "Pa"))
+            m.fiber.sigma_y = *v;
         materials.push_back(m);
     }
     return materials;

@@ -3,6 +3,7 @@
 #include "app/scene/scene_schema.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <string>
 
 namespace fiberdem::app {
@@ -102,6 +103,13 @@ Scene load_scene(const std::filesystem::path& file) {
     scene.simulation = read_simulation(in, in.table_of(*simulation, "simulation", "[simulation]"));
 
     scene.materials = read_materials(in, root);
+    // Plastic flow moves the rest rotation of the bending and twisting springs: without them
+    // there is nothing to yield.
+    for (const MaterialSpec& m : scene.materials)
+        if (std::isfinite(m.fiber.sigma_y) && !scene.simulation.bending)
+            in.fail(join_key(join_key("materials", m.name), "fiberYieldStress"),
+                    "a yield stress needs bond bending (simulation.bending = off removes the "
+                    "bending and twisting springs that yield); remove one of the two");
 
     const toml::node* fibers = root.get("fibers");
     const toml::array* fiber_array =

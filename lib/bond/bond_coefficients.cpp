@@ -27,6 +27,10 @@ BondCoefficients BondCoefficients::from_materials(const BondSphere& i, const Bon
     // The weaker material governs, whichever sphere is called i.
     c.tensile_strength = std::min(a.sigma_t, b.sigma_t);
     c.shear_strength = std::min(a.tau_s, b.tau_s);
+    const double sigma_y = std::min(a.sigma_y, b.sigma_y);
+    const double r3 = c.r_star * c.r_star * c.r_star;
+    c.M_p = 4.0 / 3.0 * sigma_y * r3;
+    c.T_p = 2.0 * pi / 3.0 * (sigma_y / std::sqrt(3.0)) * r3;
 
     // k = K / s_0 for K = Y* A, G* A, Y* I, G* J.
     BondScales& k = c.scales;

@@ -18,6 +18,8 @@ struct FiberMaterial {
     double sigma_t = std::numeric_limits<double>::infinity();
     /// fiberShearStrength [Pa]: a bond breaks when its shear stress reaches it (infinite: off).
     double tau_s = std::numeric_limits<double>::infinity();
+    /// fiberYieldStress [Pa]: bending and twist are elastic-perfectly-plastic (infinite: off).
+    double sigma_y = std::numeric_limits<double>::infinity();
 };
 
 /// One bond end as far as the coefficients are concerned.
@@ -83,6 +85,15 @@ struct BondCoefficients {
     /// Beam strengths (Potyondy & Cundall 2004): the weaker material's [Pa]; infinite: off.
     double tensile_strength = std::numeric_limits<double>::infinity();
     double shear_strength = std::numeric_limits<double>::infinity();
+
+    /// Fully plastic moments of the solid circular section of radius r* (infinite: elastic):
+    /// M_p = 4/3 sigma_y r*^3 in bending, T_p = 2 pi/3 tau_y r*^3 in twist, tau_y = sigma_y/sqrt 3.
+    /// Of two materials, the weaker yield stress governs.
+    double M_p = std::numeric_limits<double>::infinity();
+    double T_p = std::numeric_limits<double>::infinity();
+
+    /// True when the bond yields: its rest orientation moves once the moments reach M_p, T_p.
+    bool is_plastic() const { return std::isfinite(M_p); }
 
     /// True when a strength is finite: the bond can break before s > s_max.
     bool has_strength() const {

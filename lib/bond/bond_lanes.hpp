@@ -28,8 +28,9 @@ template <class L>
             lanes_q<L>([&](int k) { return p.orientation[j[k]]; })};
 }
 
-/// The rest states of bonds b ... b + L::width - 1, as Bonds::rest composes each.
-template <class L>
+/// The rest states of bonds b ... b + L::width - 1, as Bonds::rest composes each. Plastic: the
+/// bonds' own rest rotations (Bonds::q_rel).
+template <class L, bool Plastic = false>
 [[gnu::always_inline]] inline BondRestOf<L> rest_in_lanes(const Bonds& bonds, std::size_t b) {
     auto shape = [&](int k) -> const BondShape& {
         return bonds.shapes[bonds.shape_of[b + static_cast<std::size_t>(k)]];
@@ -39,7 +40,10 @@ template <class L>
     const L f_j = lanes<L>([&](int k) { return shape(k).f_j; });
     return {lanes3<L>([&](int k) { return shape(k).a_i; }),
             lanes3<L>([&](int k) { return shape(k).a_j; }),
-            lanes_q<L>([&](int k) { return shape(k).q_rel0; }),
+            lanes_q<L>([&](int k) {
+                if constexpr (Plastic) return bonds.q_rel[b + static_cast<std::size_t>(k)];
+                return shape(k).q_rel0;
+            }),
             f_i * s_0,
             f_j * s_0,
             s_0,

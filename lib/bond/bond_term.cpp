@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <limits>
 #include <sstream>
+#include <stdexcept>
 
 #include "lib/bond/bond_lanes.hpp"
 #include "lib/cpu_dispatch.hpp"
@@ -40,6 +41,7 @@ class BondSink {
           own_(own),
           out_(out),
           broken_(out.broken[range]),
+          yielded_(out.yielded[range]),
           scalar_out_(out.scalar[range]) {}
     BondSink(const BondSink&) = delete;
     ~BondSink() {
@@ -93,6 +95,15 @@ class BondSink {
                                     now.x_i + f_i * (now.x_j - now.x_i), released});
     }
 
+    /// A plastic bond that yielded in this evaluation: its new rest rotation (set after the
+    /// loop) and the work of the flow.
+    void yields(std::size_t b, const Quat& q_rel0, double work) {
+        const std::int32_t lo = std::min(bonds_.i[b], bonds_.j[b]);
+        if (!own_.holds(lo)) return;
+        yielded_.emplace_back(static_cast<std::uint32_t>(b), q_rel0);
+        block_sum(lo).plastic += work;
+    }
+
   private:
     /// The running sum of the block of sphere `lo`: it stays in a register while the block's
     /// bonds follow one another, the same sum, bond by bond in bond order, as adding into
@@ -117,6 +128,7 @@ class BondSink {
     OwnSpheres own_;
     BondPartials& out_;
     std::vector<BondBreak>& broken_;
+    std::vector<std::pair<std::uint32_t, Quat>>& yielded_;
     std::uint64_t& scalar_out_;
     std::size_t block_ = none;
     TermEnergy sum_;
@@ -130,7 +142,7 @@ class BondSink {
 /// Which, depends on the bond's index only, so that every thread that evaluates a bond gets the
 /// same bits. The results go bond by bond, in bond order, to the sink. Bonds are only read: one
 /// that breaks is reported to the sink and marked after the loop (BondPartials::apply_breaks).
-template <bool Bending, bool Damping, bool Strength, class L>
+template <bool Bending, bool Damping, bool Strength, bool Plastic, class L>
 [[gnu::always_inline]] inline void bond_groups_of(const Particles& p, const Bonds& bonds,
                                                   std::size_t g_begin, std::size_t g_end,
                                                   BondSink& sink) {
@@ -148,11 +160,13 @@ template <bool Bending, bool Damping, bool Strength, class L>
     auto one = [&](std::size_t b) {
         if (!bonds.intact[b]) return;
         sink.count_scalar();
-        const BondResult r = evaluate<Bending, Damping, false, double, Strength>(
+        const BondResult r = evaluate<Bending, Damping, false, double, Strength, Plastic>(
             bonds.coeff(b), bonds.rest(b), gather(p, bonds.i[b], bonds.j[b]));
         if (r.broken) return sink.breaks(b, BreakCause::stretch);
         if (too_strong(b, r.tension, r.shear, r.bending, r.twist)) return;
         sink.add(b, r.force_on_j, r.torque_on_i, r.torque_on_j, r.energy, r.dissipation);
+        if constexpr (Plastic)
+            if (r.plastic > 0.0) sink.yields(b, r.q_rel0, r.plastic);
     };
     constexpr std::size_t W = L::width;
     static_assert(BondSchedule::group % W == 0);
@@ -164,10 +178,14 @@ template <bool Bending, bool Damping, bool Strength, class L>
         }
         bool one_kind = true;
         for (std::size_t k = 1; k < W; ++k) one_kind &= bonds.kind[b + k] == bonds.kind[b];
-        const BondRestOf<L> rest = rest_in_lanes<L>(bonds, b);
-        const BondResultOf<L> r = evaluate<Bending, Damping, false, L, Strength>(
+        const BondRestOf<L> rest = rest_in_lanes<L, Plastic>(bonds, b);
+        BondYieldOf<L> yield{};
+        if constexpr (Plastic)
+            yield = {lanes<L>([&](int k) { return bonds.coeff(b + std::size_t(k)).M_p; }),
+                     lanes<L>([&](int k) { return bonds.coeff(b + std::size_t(k)).T_p; })};
+        const BondResultOf<L> r = evaluate<Bending, Damping, false, L, Strength, Plastic>(
             scales_in_lanes<L>(bonds, b, one_kind).at(rest.s_0), 0.0, rest,
-            ends_in_lanes<L>(p, bonds, b));
+            ends_in_lanes<L>(p, bonds, b), &yield);
         for (std::size_t k = 0; k < W; ++k) {
             if (!bonds.intact[b + k]) continue;
             const int lane_k = static_cast<int>(k);
@@ -180,23 +198,31 @@ template <bool Bending, bool Damping, bool Strength, class L>
                 continue;
             sink.add(b + k, lane(r.force_on_j, lane_k), lane(r.torque_on_i, lane_k),
                      lane(r.torque_on_j, lane_k), r.energy[lane_k], r.dissipation[lane_k]);
+            if constexpr (Plastic)
+                if (r.plastic[lane_k] > 0.0)
+                    sink.yields(b + k,
+                                Quat(r.q_rel0.w()[lane_k], r.q_rel0.x()[lane_k],
+                                     r.q_rel0.y()[lane_k], r.q_rel0.z()[lane_k]),
+                                r.plastic[lane_k]);
         }
     }
 }
 
 /// The groups [g_begin, g_end) in the lanes this CPU runs fastest (in_fastest_lanes).
-template <bool Bending, bool Damping, bool Strength>
+template <bool Bending, bool Damping, bool Strength, bool Plastic>
 void bond_groups(const Particles& p, const Bonds& bonds, std::size_t g_begin, std::size_t g_end,
                  BondSink& sink) {
     in_fastest_lanes([&]<class L>() FIBERDEM_LANES_LOOP {
-        bond_groups_of<Bending, Damping, Strength, L>(p, bonds, g_begin, g_end, sink);
+        bond_groups_of<Bending, Damping, Strength, Plastic, L>(p, bonds, g_begin, g_end, sink);
     });
 }
 
-template <bool Bending, bool Damping, bool Strength>
+template <bool Bending, bool Damping, bool Strength, bool Plastic>
 class CohesionFiberBondTerm final : public ForceTerm, public TermState {
   public:
-    explicit CohesionFiberBondTerm(Bonds& bonds) : bonds_(bonds) {}
+    explicit CohesionFiberBondTerm(Bonds& bonds) : bonds_(bonds) {
+        if constexpr (Plastic) bonds_.make_plastic();
+    }
 
     std::string name() const override { return "cohesion fiber bonds"; }
     bool centre_of_mass_neutral() const override { return true; }
@@ -205,7 +231,8 @@ class CohesionFiberBondTerm final : public ForceTerm, public TermState {
         std::ostringstream s;
         s << bonds_.size() << " bonds: normal + shear" << (Bending ? " + bending + twist" : "")
           << (Damping ? ", damped" : ", undamped")
-          << (Strength ? ", breaking at their tensile and shear strengths" : "");
+          << (Strength ? ", breaking at their tensile and shear strengths" : "")
+          << (Plastic ? ", plastic in bending and twist" : "");
         return s.str();
     }
 
@@ -218,8 +245,8 @@ class CohesionFiberBondTerm final : public ForceTerm, public TermState {
         partials_.dt = ctx.dt;
         partials_.time = ctx.time;
         parallel_ranges(p.size(), [&](const Range& r) {
-            accumulate_bond_forces_range<Bending, Damping, Strength>(p, bonds_, schedule_,
-                                                                     partials_, ft, r);
+            accumulate_bond_forces_range<Bending, Damping, Strength, Plastic>(p, bonds_, schedule_,
+                                                                              partials_, ft, r);
         });
         partials_.apply_breaks(bonds_);
         return partials_.energy.total();
@@ -238,6 +265,7 @@ class CohesionFiberBondTerm final : public ForceTerm, public TermState {
         if constexpr (Strength)
             out.put(prefix + "broken_by_cause",
                     std::vector<std::uint64_t>(bonds_.broken_by.begin(), bonds_.broken_by.end()));
+        if constexpr (Plastic) out.put(prefix + "rest_rotation", bonds_.q_rel);
     }
     void import_state(const StateArchive& in, const std::string& prefix) override {
         bonds_.intact = in.get<std::uint8_t>(prefix + "intact", bonds_.size());
@@ -252,6 +280,7 @@ class CohesionFiberBondTerm final : public ForceTerm, public TermState {
         } else {
             bonds_.broken_by[static_cast<int>(BreakCause::stretch)] = bonds_.broken;
         }
+        if constexpr (Plastic) bonds_.q_rel = in.get<Quat>(prefix + "rest_rotation", bonds_.size());
         bonds_.breaks.clear();  // those of the evaluation before the import
     }
 
@@ -267,6 +296,8 @@ void BondPartials::prepare(std::size_t spheres, std::size_t ranges) {
     energy.reset(spheres);
     broken.resize(std::max<std::size_t>(ranges, 1));
     for (auto& b : broken) b.clear();
+    yielded.resize(broken.size());
+    for (auto& y : yielded) y.clear();
     scalar.assign(broken.size(), 0);
 }
 
@@ -279,13 +310,17 @@ void BondPartials::apply_breaks(Bonds& bonds) {
         }
         list.clear();
     }
+    for (auto& list : yielded) {
+        for (const auto& [b, q] : list) bonds.q_rel[b] = q;
+        list.clear();
+    }
     for (std::uint64_t& n : scalar) {
         bonds.scalar_evaluations += n;
         n = 0;
     }
 }
 
-template <bool Bending, bool Damping, bool Strength>
+template <bool Bending, bool Damping, bool Strength, bool Plastic>
 void accumulate_bond_forces_range(const Particles& p, const Bonds& bonds,
                                   const BondSchedule& schedule, BondPartials& out, ForceTorque& ft,
                                   const Range& range) {
@@ -294,10 +329,10 @@ void accumulate_bond_forces_range(const Particles& p, const Bonds& bonds,
                              static_cast<std::uint32_t>(range.end - range.begin)},
                   out, range.index);
     for (const auto& [g_begin, g_end] : schedule.runs[range.index])
-        bond_groups<Bending, Damping, Strength>(p, bonds, g_begin, g_end, sink);
+        bond_groups<Bending, Damping, Strength, Plastic>(p, bonds, g_begin, g_end, sink);
 }
 
-template <bool Bending, bool Damping, bool Strength>
+template <bool Bending, bool Damping, bool Strength, bool Plastic>
 TermEnergy accumulate_bond_forces(const Particles& p, Bonds& bonds, ForceTorque& ft, double time) {
     const std::size_t ranges = range_count(p.size());
     const BondSchedule schedule = BondSchedule::of(bonds, p.size(), ranges);
@@ -305,23 +340,28 @@ TermEnergy accumulate_bond_forces(const Particles& p, Bonds& bonds, ForceTorque&
     out.prepare(p.size(), ranges);
     out.time = time;
     parallel_ranges(p.size(), [&](const Range& r) {
-        accumulate_bond_forces_range<Bending, Damping, Strength>(p, bonds, schedule, out, ft, r);
+        accumulate_bond_forces_range<Bending, Damping, Strength, Plastic>(p, bonds, schedule, out,
+                                                                          ft, r);
     });
     out.apply_breaks(bonds);
     return out.energy.total();
 }
 
-#define FIBERDEM_BOND_VARIANT(B, D, S)                                                          \
-    template TermEnergy accumulate_bond_forces<B, D, S>(const Particles&, Bonds&, ForceTorque&, \
-                                                        double);
-FIBERDEM_BOND_VARIANT(false, false, false)
-FIBERDEM_BOND_VARIANT(false, true, false)
-FIBERDEM_BOND_VARIANT(true, false, false)
-FIBERDEM_BOND_VARIANT(true, true, false)
-FIBERDEM_BOND_VARIANT(false, false, true)
-FIBERDEM_BOND_VARIANT(false, true, true)
-FIBERDEM_BOND_VARIANT(true, false, true)
-FIBERDEM_BOND_VARIANT(true, true, true)
+#define FIBERDEM_BOND_VARIANT(B, D, S, P)                                                          \
+    template TermEnergy accumulate_bond_forces<B, D, S, P>(const Particles&, Bonds&, ForceTorque&, \
+                                                           double);
+FIBERDEM_BOND_VARIANT(false, false, false, false)
+FIBERDEM_BOND_VARIANT(false, true, false, false)
+FIBERDEM_BOND_VARIANT(true, false, false, false)
+FIBERDEM_BOND_VARIANT(true, true, false, false)
+FIBERDEM_BOND_VARIANT(false, false, true, false)
+FIBERDEM_BOND_VARIANT(false, true, true, false)
+FIBERDEM_BOND_VARIANT(true, false, true, false)
+FIBERDEM_BOND_VARIANT(true, true, true, false)
+FIBERDEM_BOND_VARIANT(true, false, false, true)
+FIBERDEM_BOND_VARIANT(true, true, false, true)
+FIBERDEM_BOND_VARIANT(true, false, true, true)
+FIBERDEM_BOND_VARIANT(true, true, true, true)
 #undef FIBERDEM_BOND_VARIANT
 
 int bond_lane_width() {
@@ -331,19 +371,26 @@ int bond_lane_width() {
 namespace {
 
 template <bool Strength>
-std::unique_ptr<ForceTerm> bond_term_of(Bonds& bonds, bool bending, bool damping) {
+std::unique_ptr<ForceTerm> bond_term_of(Bonds& bonds, bool bending, bool damping, bool plastic) {
+    using std::make_unique;
+    if (plastic && damping)
+        return make_unique<CohesionFiberBondTerm<true, true, Strength, true>>(bonds);
+    if (plastic) return make_unique<CohesionFiberBondTerm<true, false, Strength, true>>(bonds);
     if (bending && damping)
-        return std::make_unique<CohesionFiberBondTerm<true, true, Strength>>(bonds);
-    if (bending) return std::make_unique<CohesionFiberBondTerm<true, false, Strength>>(bonds);
-    if (damping) return std::make_unique<CohesionFiberBondTerm<false, true, Strength>>(bonds);
-    return std::make_unique<CohesionFiberBondTerm<false, false, Strength>>(bonds);
+        return make_unique<CohesionFiberBondTerm<true, true, Strength, false>>(bonds);
+    if (bending) return make_unique<CohesionFiberBondTerm<true, false, Strength, false>>(bonds);
+    if (damping) return make_unique<CohesionFiberBondTerm<false, true, Strength, false>>(bonds);
+    return make_unique<CohesionFiberBondTerm<false, false, Strength, false>>(bonds);
 }
 
 }  // namespace
 
-std::unique_ptr<ForceTerm> make_bond_term(Bonds& bonds, bool bending, bool damping, bool strength) {
-    return strength ? bond_term_of<true>(bonds, bending, damping)
-                    : bond_term_of<false>(bonds, bending, damping);
+std::unique_ptr<ForceTerm> make_bond_term(Bonds& bonds, bool bending, bool damping, bool strength,
+                                          bool plastic) {
+    if (plastic && !bending)
+        throw std::invalid_argument("plastic bonds need bending and twisting resistance");
+    return strength ? bond_term_of<true>(bonds, bending, damping, plastic)
+                    : bond_term_of<false>(bonds, bending, damping, plastic);
 }
 
 BondObservables observe_bonds(const Particles& p, const Bonds& bonds, bool bending) {

@@ -49,6 +49,13 @@ struct BondEndsOf {
 };
 using BondEnds = BondEndsOf<double>;
 
+/// Fully plastic moments of one bond (S = double) or of W bonds (Plastic evaluations).
+template <class S>
+struct BondYieldOf {
+    S M_p;  ///< bending [N m]
+    S T_p;  ///< twist [N m]
+};
+
 /// What the bond does. Force on i is -force_on_j.
 template <class S>
 struct BondResultOf {
@@ -70,6 +77,10 @@ struct BondResultOf {
     S shear = 0.0;    ///< |k_t s_t| [N]
     S bending = 0.0;  ///< |elastic moment on j perpendicular to the axis| [N m]
     S twist = 0.0;    ///< |elastic moment on j about the axis| [N m]
+    // Plastic only: the work of this evaluation's plastic flow (> 0 when the bond yielded), and
+    // the rest relative rotation that the flow leaves (q_i^* Delta_e^* q_j).
+    S plastic = 0.0;  ///< [J]
+    Eigen::Quaternion<S> q_rel0{S(1.0), S(0.0), S(0.0), S(0.0)};
 };
 using BondResult = BondResultOf<double>;
 
@@ -80,11 +91,16 @@ using BondResult = BondResultOf<double>;
 /// inlined into the bond loop, so that the result never goes through memory.
 /// k: the bond's stiffness and damping (BondScalesOf::at of its rest length); s_max: its
 /// breaking length (S = double only). Stress adds the elastic loads that the strength criterion
-/// reads (tension, shear, bending, twist), branch-free in lanes too.
-template <bool Bending, bool Damping, bool Observe = true, class S = double, bool Stress = false>
+/// reads (tension, shear, bending, twist), branch-free in lanes too. Plastic (with Bending):
+/// the bending and twisting moments are capped at yield->M_p, T_p, and the flow beyond them is
+/// returned in `plastic` and `q_rel0` (docs/bond_model.md).
+template <bool Bending, bool Damping, bool Observe = true, class S = double, bool Stress = false,
+          bool Plastic = false>
 [[gnu::always_inline]] inline BondResultOf<S> evaluate(const BondStiffnessOf<S>& c, double s_max,
                                                        const BondRestOf<S>& rest,
-                                                       const BondEndsOf<S>& e) {
+                                                       const BondEndsOf<S>& e,
+                                                       const BondYieldOf<S>* yield = nullptr) {
+    static_assert(Bending || !Plastic, "plastic flow needs the bending and twisting springs");
     using V = Eigen::Matrix<S, 3, 1>;
     using Q = Eigen::Quaternion<S>;
     using std::sqrt;
@@ -130,8 +146,32 @@ template <bool Bending, bool Damping, bool Observe = true, class S = double, boo
     if constexpr (Bending) {
         // Deviation of the relative rotation from its rest value, as a world-frame rotation.
         const Q delta = e.q_j * rest.q_rel0.conjugate() * e.q_i.conjugate();
-        const S w_d = delta.w();
-        const V v = delta.vec();
+        S w_d = delta.w();
+        V v = delta.vec();
+        if constexpr (Plastic) {
+            // Return mapping: the bending and twisting parts of v are scaled back so that their
+            // spring moments 2 k |v_part| (= k phi to O(phi^3)) stay within M_p and T_p; the
+            // rest rotation follows the rest of the deviation. The work of the flow is the
+            // capped moment times the plastic increment of 2 |v_part|, M_p (m - M_p)/k, which
+            // is the trapezoid rule over a step that is capped at both ends (the energy drop,
+            // (m^2 - M_p^2)/(2k), would add (m - M_p)^2/(2k) per step: an O(dt) drift of total).
+            const S one(1.0);
+            const S v_tw = v.dot(t);
+            const V v_b = v - v_tw * t;
+            const S v_b2 = v_b.squaredNorm();
+            const S m_b = (S(2.0) * c.k_b) * sqrt(v_b2);
+            const S m_tw = (S(2.0) * c.k_tw) * sqrt(v_tw * v_tw);
+            const S keep_b = if_greater(m_b, yield->M_p, yield->M_p / m_b, one);
+            const S keep_tw = if_greater(m_tw, yield->T_p, yield->T_p / m_tw, one);
+            v = keep_b * v_b + (keep_tw * v_tw) * t;
+            // M_p (m - M_p)/k = 4 k keep (1 - keep) |v_part|^2, finite when M_p is infinite.
+            out.plastic = S(4.0) * (c.k_b * (keep_b * (one - keep_b)) * v_b2 +
+                                    c.k_tw * (keep_tw * (one - keep_tw)) * (v_tw * v_tw));
+            const S w_abs = sqrt(one - v.squaredNorm());
+            w_d = if_greater(S(0.0), w_d, -w_abs, w_abs);
+            // Delta_e = q_j q_rel0'^* q_i^*: the rest rotation that leaves the capped deviation.
+            out.q_rel0 = e.q_i.conjugate() * Q(w_d, -v.x(), -v.y(), -v.z()) * e.q_j;
+        }
         const S v_t = v.dot(t);
         // U_rot = 2 k_b (|v|^2 - (v.t)^2) + 2 k_tw (v.t)^2 and g = dU_rot/dv.
         const S k_b = c.k_b;
@@ -199,14 +239,17 @@ template <bool Bending, bool Damping, bool Observe = true, class S = double, boo
 }
 
 /// The same for one bond, or W bonds of one coefficient set, from the set and the rest length.
-template <bool Bending, bool Damping, bool Observe = true, class S = double, bool Stress = false>
+template <bool Bending, bool Damping, bool Observe = true, class S = double, bool Stress = false,
+          bool Plastic = false>
 [[gnu::always_inline]] inline BondResultOf<S> evaluate(const BondCoefficients& c,
                                                        const BondRestOf<S>& rest,
                                                        const BondEndsOf<S>& e) {
     const BondScales& k = c.scales;
     const BondScalesOf<S> scales{S(k.Y_A), S(k.G_A), S(k.Y_I), S(k.G_J),
                                  S(k.C_n), S(k.C_t), S(k.C_b), S(k.C_tw)};
-    return evaluate<Bending, Damping, Observe, S, Stress>(scales.at(rest.s_0), c.s_max, rest, e);
+    const BondYieldOf<S> yield{S(c.M_p), S(c.T_p)};
+    return evaluate<Bending, Damping, Observe, S, Stress, Plastic>(scales.at(rest.s_0), c.s_max,
+                                                                   rest, e, &yield);
 }
 
 /// How a bond broke: beyond maxDistanceBond, or by the beam criterion in tension or shear.

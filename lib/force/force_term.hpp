@@ -29,6 +29,7 @@ struct TermEnergy {
     double external = 0.0;  ///< potential of an external field (gravity) [J]
     double work = 0.0;      ///< power prescribed motions (moving walls) put into the spheres [W]
     double released = 0.0;  ///< energy stored in the bonds that broke in this evaluation [J]
+    double plastic = 0.0;   ///< work of plastic flow in this evaluation, >= 0 [J]
 
     TermEnergy& operator+=(const TermEnergy& o) {
         potential += o.potential;
@@ -36,6 +37,7 @@ struct TermEnergy {
         external += o.external;
         work += o.work;
         released += o.released;
+        plastic += o.plastic;
         return *this;
     }
 };

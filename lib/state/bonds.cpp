@@ -12,7 +12,8 @@ bool same_kind(const BondCoefficients& a, const BondCoefficients& b) {
            x.C_t == y.C_t && x.C_b == y.C_b && x.C_tw == y.C_tw && a.s_max == b.s_max &&
            a.Y_star == b.Y_star && a.G_star == b.G_star && a.r_star == b.r_star &&
            a.m_star == b.m_star && a.I_star == b.I_star && a.A == b.A && a.I_area == b.I_area &&
-           a.tensile_strength == b.tensile_strength && a.shear_strength == b.shear_strength;
+           a.tensile_strength == b.tensile_strength && a.shear_strength == b.shear_strength &&
+           a.M_p == b.M_p && a.T_p == b.T_p;
 }
 
 /// Index of an entry of `table` that `same` finds equal to x among the last few (appended

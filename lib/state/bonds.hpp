@@ -53,6 +53,9 @@ struct Bonds {
     std::size_t broken = 0;               ///< bonds broken so far (mark_broken counts them)
     /// Of those, how many by each cause (BreakCause), counted by the bond term.
     std::array<std::uint64_t, break_causes> broken_by{};
+    /// Plastic bonds only (make_plastic): each bond's own rest relative rotation, which plastic
+    /// flow moves; empty otherwise (the shapes' q_rel0 hold).
+    std::vector<Quat> q_rel;
     /// The breaks since the output last took them (take_breaks), in the order found.
     std::vector<BondBreak> breaks;
     /// Bond evaluations outside the lanes so far (the bond term counts them): the last
@@ -66,6 +69,13 @@ struct Bonds {
     }
 
     std::size_t size() const { return i.size(); }
+
+    /// Gives every bond its own rest relative rotation (q_rel), from its shape, so that plastic
+    /// flow can move it.
+    void make_plastic() {
+        q_rel.resize(size());
+        for (std::size_t b = 0; b < size(); ++b) q_rel[b] = shapes[shape_of[b]].q_rel0;
+    }
 
     /// The breaks recorded since the last call; the record is left empty.
     std::vector<BondBreak> take_breaks() { return std::exchange(breaks, {}); }
@@ -96,7 +106,8 @@ struct Bonds {
     BondRest rest(std::size_t b) const {
         const BondShape& h = shapes[shape_of[b]];
         const double s = s_0[b];
-        return BondRest{h.a_i, h.a_j, h.q_rel0, h.f_i * s, h.f_j * s, s, h.f_i, h.f_j};
+        return BondRest{h.a_i, h.a_j, q_rel.empty() ? h.q_rel0 : q_rel[b], h.f_i * s, h.f_j * s, s,
+                        h.f_i, h.f_j};
     }
 
     /// Appends an intact bond with rest state r (whose levers must be f s_0, as

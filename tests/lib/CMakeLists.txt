@@ -8,6 +8,7 @@ add_executable(lib_tests
   bond/bond_dynamics_test.cpp
   bond/bond_time_step_test.cpp
   bond/bond_strength_test.cpp
+  bond/bond_plastic_test.cpp
   contact/hertz_mindlin_test.cpp
   contact/contact_lanes_test.cpp
   contact/hertz_restitution_test.cpp

@@ -4,6 +4,7 @@ set(FIBERDEM_PY_TESTS
   bad_input_test
   breakage_test
   strength_test
+  plastic_test
   empty_sets_test
   output_files_test
   examples_run_test

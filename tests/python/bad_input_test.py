@@ -55,6 +55,13 @@ CASES = [
     ("infinite shear strength",
      scene(GOOD_FIBER).replace("fiberPoissonsRatio = 0.3", "fiberPoissonsRatio = 0.3\nfiberShearStrength = inf"),
      STRAIGHT, ["materials.straw.fiberShearStrength", "finite"]),
+    ("yield stress without bending",
+     scene(GOOD_FIBER, "duration = 0.01\nbending = \"off\"").replace(
+         "fiberPoissonsRatio = 0.3", "fiberPoissonsRatio = 0.3\nfiberYieldStress = 1.0e5"),
+     STRAIGHT, ["materials.straw.fiberYieldStress", "bending", "off"]),
+    ("zero yield stress",
+     scene(GOOD_FIBER).replace("fiberPoissonsRatio = 0.3", "fiberPoissonsRatio = 0.3\nfiberYieldStress = 0"),
+     STRAIGHT, ["materials.straw.fiberYieldStress", "> 0"]),
     ("TOML syntax error", scene(GOOD_FIBER) + "\nthis is not toml\n", STRAIGHT, ["syntax"]),
 ]
 

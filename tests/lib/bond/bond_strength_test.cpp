@@ -59,7 +59,7 @@ TEST_CASE("a pair pulled at constant speed breaks at the strain sigma_t / Y*", "
         const BondCoefficients& c = f.bonds.coeff(0);
         REQUIRE(c.has_strength());
         const double expected = sigma_t / c.Y_star;  // T/A = Y* A (s - s_0)/s_0 / A
-        const double v = 1.1e-3, dt = 1.0e-6;  // pull speed [m/s], step [s]
+        const double v = 1.1e-3, dt = 1.0e-6;        // pull speed [m/s], step [s]
         double strain_at_break = -1.0, s_at_break = 0.0;
         TermEnergy e;
         for (int step = 0; step < 10000 && f.bonds.broken == 0; ++step) {
@@ -86,7 +86,6 @@ TEST_CASE("a pair pulled at constant speed breaks at the strain sigma_t / Y*", "
         CHECK(f.bonds.breaks.empty());
         const double k_n = f.bonds.stiffness(0).k_n;
         const double u_now = 0.5 * k_n * (s_at_break - s_0) * (s_at_break - s_0);
-        const double u_last = 0.5 * k_n * (s_at_break - v * dt - s_0) * (s_at_break - v * dt - s_0);
         double released = 0.0;
         for (std::size_t k = 0; k < breaks.size(); ++k) {
             const BondBreak& b = breaks[k];
