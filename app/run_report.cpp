@@ -60,6 +60,7 @@ nlohmann::json scene_json(const Scene& s) {
             j["materials"][m.name]["fiberShearStrength"] = m.fiber.tau_s;
         if (std::isfinite(m.fiber.sigma_y))
             j["materials"][m.name]["fiberYieldStress"] = m.fiber.sigma_y;
+        if (m.contact.k_c > 0.0) j["materials"][m.name]["cohesionEnergyDensity"] = m.contact.k_c;
     }
     for (const auto& f : s.fibers) {
         j["fibers"].push_back({{"file", f.file.string()},

@@ -39,6 +39,8 @@ std::vector<MaterialSpec> read_materials(const TomlReader& in, const toml::table
             m.fiber.sigma_t = *v;
         if (const auto v = in.number(t, path, "fiberShearStrength", positive, "Pa"))
             m.fiber.tau_s = *v;
+        m.contact.k_c =
+            in.number(t, path, "cohesionEnergyDensity", non_negative, "J/m^3").value_or(0.0);
         // Elastic-perfectly-plastic bending and twist; absent, the bonds stay elastic.
         if (const auto v = in.number(t, path, "fiberYieldStress", positive, "Pa"))
             m.fiber.sigma_y = *v;

@@ -25,7 +25,8 @@ inline constexpr auto simulation_keys =
 inline constexpr auto material_keys = std::to_array<std::string_view>(
     {"density", "fiberStiffnessYM", "fiberPoissonsRatio", "fiberNormalDampingRatio",
      "fiberTangentialDampingRatio", "youngsModulus", "poissonsRatio", "coefficientRestitution",
-     "coefficientFriction", "fiberTensileStrength", "fiberShearStrength", "fiberYieldStress"});
+     "coefficientFriction", "fiberTensileStrength", "fiberShearStrength", "fiberYieldStress",
+     "cohesionEnergyDensity"});
 inline constexpr auto fiber_keys = std::to_array<std::string_view>(
     {"file", "material", "radius", "spacing", "maxDistanceBond", "keep_original_shape", "fit",
      "fixed_first", "fixed_last", "velocity", "groups", "scale", "rotate", "translate", "copies"});

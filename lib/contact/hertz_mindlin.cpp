@@ -18,6 +18,8 @@ HertzMindlinPair HertzMindlinPair::from_materials(const ContactMaterial& a,
     // calibrated for the model without attraction (docs/contact_model.md), not LIGGGHTS' formula.
     c.beta = hertz_beta_for_restitution(std::sqrt(a.e * b.e));
     c.mu = std::sqrt(a.mu * b.mu);
+    // Cohesion needs both surfaces: the geometric mean is zero when either has none.
+    c.k_c = std::sqrt(a.k_c * b.k_c);
     return c;
 }
 

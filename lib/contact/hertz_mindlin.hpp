@@ -16,10 +16,11 @@ namespace fiberdem {
 /// The part of the coefficients that depends on the two materials only. Built once per pair of
 /// materials: the restitution calibration (an ODE solve, ~1 ms) runs here, never per contact.
 struct HertzMindlinPair {
-    double Y_star;  ///< 1/Y* = (1-nu_a^2)/E_a + (1-nu_b^2)/E_b [Pa]
-    double G_star;  ///< 1/G* = 2(2-nu_a)(1+nu_a)/E_a + 2(2-nu_b)(1+nu_b)/E_b [Pa]
-    double beta;    ///< damping parameter <= 0 that gives the pair restitution sqrt(e_a e_b)
-    double mu;      ///< friction coefficient sqrt(mu_a mu_b) [-]
+    double Y_star;     ///< 1/Y* = (1-nu_a^2)/E_a + (1-nu_b^2)/E_b [Pa]
+    double G_star;     ///< 1/G* = 2(2-nu_a)(1+nu_a)/E_a + 2(2-nu_b)(1+nu_b)/E_b [Pa]
+    double beta;       ///< damping parameter <= 0 that gives the pair restitution sqrt(e_a e_b)
+    double mu;         ///< friction coefficient sqrt(mu_a mu_b) [-]
+    double k_c = 0.0;  ///< cohesion energy density sqrt(k_c,a k_c,b) [J/m^3] (sphere_pair)
 
     static HertzMindlinPair from_materials(const ContactMaterial& a, const ContactMaterial& b);
 };
@@ -99,11 +100,14 @@ using ContactResult = ContactResultOf<double>;
 /// C: HertzMindlinCoefficients, or the same members as S for W contacts. Without branches, so
 /// that W contacts take one path: every choice is an if_greater (a > b ? x : y, lane by lane).
 /// Inline: it runs inside the contact loops, compiled for the CPU (lib/cpu_dispatch.hpp).
+/// attraction [N] >= 0: a conservative normal pull (cohesion) subtracted from the clamped normal
+/// force; +0 changes no bit.
 template <class S = double, class C>
 [[gnu::always_inline]] inline ContactResultOf<S> hertz_mindlin(const C& c,
                                                                const ContactKinematicsOf<S>& k,
                                                                Eigen::Matrix<S, 3, 1>& xi,
-                                                               double dt) {
+                                                               double dt,
+                                                               const S& attraction = S(0.0)) {
     using V = Eigen::Matrix<S, 3, 1>;
     using std::sqrt;
     const S zero = 0.0, one = 1.0;
@@ -169,7 +173,7 @@ template <class S = double, class C>
         dt > 0.0 ? S(-F_t.dot(v_t) - (U_t - U_t_old) / dt)
                  : if_greater(F_t_len2, F_t_max2, S(-F_t.dot(v_t)), S(gamma_t * v_t.squaredNorm()));
     out.dissipation = normal_dissipation + tangential_dissipation;
-    out.force_on_a = F_n * k.n + F_t;
+    out.force_on_a = (F_n - attraction) * k.n + F_t;
     out.energy = 0.4 * k_n * (k.delta * k.delta) + U_t;
     return out;
 }

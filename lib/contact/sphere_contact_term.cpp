@@ -112,11 +112,12 @@ template <class L>
         return (*c.pairs)(p.material[pair(l).i], p.material[pair(l).j]);
     };
     const struct {
-        L Y_star, G_star, beta, mu;
+        L Y_star, G_star, beta, mu, k_c;
     } material_pair{lanes<L>([&](int l) { return coeff(l).Y_star; }),
                     lanes<L>([&](int l) { return coeff(l).G_star; }),
                     lanes<L>([&](int l) { return coeff(l).beta; }),
-                    lanes<L>([&](int l) { return coeff(l).mu; })};
+                    lanes<L>([&](int l) { return coeff(l).mu; }),
+                    lanes<L>([&](int l) { return coeff(l).k_c; })};
     V xi = lanes3<L>([&](int l) { return c.history[pair(l).k]; });
     const SpherePairResultOf<L> r =
         sphere_pair<L>(material_pair, sphere_in_lanes<L>(p, [&](int l) { return pair(l).i; }),

@@ -29,7 +29,7 @@ struct SpherePairResultOf {
     V force_on_i;   ///< [N]; sphere j gets -force_on_i
     V torque_on_i;  ///< [N m]
     V torque_on_j;  ///< [N m]
-    S energy;       ///< Hertz elastic + tangential spring energy [J]
+    S energy;       ///< Hertz elastic + tangential spring + cohesion energy [J]
     S dissipation;  ///< [W] (ContactResult::dissipation)
     S delta;        ///< overlap [m]
 };
@@ -38,8 +38,14 @@ using SpherePairResult = SpherePairResultOf<double>;
 
 /// Spheres i and j with centre difference d = x_i - x_j and dist2 = |d|^2 (touching: dist2 <
 /// (r_i + r_j)^2; the caller's test and this evaluation must see the same overlap). pair: the
-/// material pair's coefficients (Y*, G*, beta, mu, of type S). Advances the pair's tangential
-/// history xi [m] by one step dt [s].
+/// material pair's coefficients (Y*, G*, beta, mu, k_c, of type S). Advances the pair's
+/// tangential history xi [m] by one step dt [s].
+///
+/// Cohesion (LIGGGHTS `cohesion sjkr`): an attraction k_c A_c along the normal, A_c = pi a^2
+/// the area of the circle where the two spheres' surfaces intersect,
+/// a^2 = (R^2 - d^2)(d^2 - dr^2) / (4 d^2) with R = r_i + r_j, dr = r_i - r_j, d = |x_i - x_j|.
+/// It is conservative, with energy U_c = -k_c pi/4 delta^2 ((2R + d)/3 - dr^2/d) (the integral
+/// of k_c A_c from d to R, in a form without cancellation). k_c = 0 changes no bit.
 ///
 /// Both lever arms end at the middle of the overlap, arm_i = -(r_i - delta/2) n and
 /// arm_j = +(r_j - delta/2) n, the same point seen from both centres, so that the torques
@@ -54,7 +60,8 @@ template <class S, class Pair>
     const S r_sum = i.r + j.r;
     const S dist = sqrt(dist2);
     const S delta = r_sum - dist;
-    const V n_ji = (S(1.0) / dist) * d;  // one division, not three
+    const S inv_dist = S(1.0) / dist;
+    const V n_ji = inv_dist * d;  // one division, not three
     const V arm_i = -(i.r - 0.5 * delta) * n_ji;
     const V arm_j = (j.r - 0.5 * delta) * n_ji;
     const V v_rel = i.v + i.omega.cross(arm_i) - j.v - j.omega.cross(arm_j);
@@ -65,12 +72,18 @@ template <class S, class Pair>
                                 if_greater(j.fixed, S(0.5), i.m, S(i.m * j.m * r_sum * q)));
     const HertzMindlinCoefficientsOf<S> c{pair.Y_star, pair.G_star, i.r * j.r * m_sum * q,
                                           m_star,      pair.beta,   pair.mu};
+    const S dr = i.r - j.r;
+    const S dr2 = dr * dr;
+    const S F_coh =
+        pair.k_c * (S(pi / 4.0) * (r_sum * r_sum - dist2) * (dist2 - dr2) * (inv_dist * inv_dist));
+    const S U_coh = -(pair.k_c * (S(pi / 4.0) * (delta * delta) *
+                                  ((S(2.0) * r_sum + dist) * S(1.0 / 3.0) - dr2 * inv_dist)));
     const ContactResultOf<S> res =
-        hertz_mindlin<S>(c, ContactKinematicsOf<S>{delta, n_ji, v_rel, d, dist2}, xi, dt);
+        hertz_mindlin<S>(c, ContactKinematicsOf<S>{delta, n_ji, v_rel, d, dist2}, xi, dt, F_coh);
     return {res.force_on_a,
             arm_i.cross(res.force_on_a),
             res.force_on_a.cross(arm_j),
-            res.energy,
+            res.energy + U_coh,
             res.dissipation,
             delta};
 }

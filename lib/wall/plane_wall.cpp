@@ -90,7 +90,8 @@ template <class L>
         c, lanes<L>([&](int l) { return at(l).delta; }), lanes3<L>([&](int l) { return at(l).n; }),
         r, lanes3<L>([&](int l) { return p.velocity[sphere(l)]; }),
         lanes3<L>([&](int l) { return p.angular_velocity[sphere(l)]; }),
-        lanes3<L>([&](int l) { return at(l).v_wall; }), xi, dt);
+        lanes3<L>([&](int l) { return at(l).v_wall; }), xi, dt,
+        lanes<L>([&](int l) { return pair(l).k_c; }));
     for (int l = 0; l < count; ++l) {
         const auto i = static_cast<std::size_t>(t[l].sphere);
         const Vec3 force = lane(o.force, l);

@@ -14,6 +14,7 @@ add_executable(lib_tests
   contact/hertz_restitution_test.cpp
   contact/sphere_contact_term_test.cpp
   contact/reference_contacts_test.cpp
+  contact/cohesion_test.cpp
   contact/sphere_contact_gradient_test.cpp
   contact/fiber_contact_test.cpp
   wall/plane_wall_test.cpp

@@ -62,6 +62,9 @@ CASES = [
     ("zero yield stress",
      scene(GOOD_FIBER).replace("fiberPoissonsRatio = 0.3", "fiberPoissonsRatio = 0.3\nfiberYieldStress = 0"),
      STRAIGHT, ["materials.straw.fiberYieldStress", "> 0"]),
+    ("negative cohesion",
+     scene(GOOD_FIBER).replace("fiberPoissonsRatio = 0.3", "fiberPoissonsRatio = 0.3\ncohesionEnergyDensity = -5.0"),
+     STRAIGHT, ["materials.straw.cohesionEnergyDensity", "-5", ">= 0"]),
     ("TOML syntax error", scene(GOOD_FIBER) + "\nthis is not toml\n", STRAIGHT, ["syntax"]),
 ]
 

@@ -47,12 +47,14 @@ struct Cloud {
 };
 
 const std::vector<ContactMaterial> materials{{1e7, 0.3, 0.5, 0.5}, {3e7, 0.25, 0.8, 0.3}};
+// The same with cohesion (sjkr), of two strengths: three pair values.
+const std::vector<ContactMaterial> cohesive{{1e7, 0.3, 0.5, 0.5, 1e5}, {3e7, 0.25, 0.8, 0.3, 3e5}};
 
 /// The fast term as the simulation's, with the reference evaluated on every state it sees.
 class Compared final : public ForceTerm {
   public:
-    explicit Compared(const Bonds* bonds)
-        : fast_(materials, bonds, 0.2e-3, 1.0), reference_(materials, bonds) {}
+    Compared(const std::vector<ContactMaterial>& m, const Bonds* bonds)
+        : fast_(m, bonds, 0.2e-3, 1.0), reference_(m, bonds) {}
     std::string name() const override { return fast_.name(); }
     std::string describe() const override { return fast_.describe(); }
     std::vector<TimeStepLimit> time_step_limits(const Particles&) const override { return {}; }
@@ -73,7 +75,8 @@ class Compared final : public ForceTerm {
             ft.force[i] += fast.force[i];
             ft.torque[i] += fast.torque[i];
         }
-        worst_energy = std::max(worst_energy, std::abs(e.potential - r.potential) / r.potential);
+        worst_energy =
+            std::max(worst_energy, std::abs(e.potential - r.potential) / std::abs(r.potential));
         worst_dissipation = std::max(
             worst_dissipation, std::abs(e.dissipation - r.dissipation) / std::abs(r.dissipation));
         counts_differ += fast_.contact_count() != reference_.contact_count();
@@ -92,20 +95,22 @@ class Compared final : public ForceTerm {
 
 }  // namespace
 
-TEST_CASE("reference contacts: the contact loop equals every pair in one plain loop",
-          "[contact][reference]") {
+namespace {
+
+void compare_with_reference(const std::vector<ContactMaterial>& m, const char* what) {
     const int before = thread_count();
     for (const int threads : {1, 2}) {
         set_thread_count(threads);
         Cloud cloud;
         std::vector<std::unique_ptr<ForceTerm>> terms;
-        terms.push_back(std::make_unique<Compared>(&cloud.bonds));
+        terms.push_back(std::make_unique<Compared>(m, &cloud.bonds));
         const auto* c = static_cast<const Compared*>(terms[0].get());
         Simulation sim(cloud.p, std::move(terms), 2e-7, 0.0);
         for (int s = 0; s < 600; ++s) sim.step();
         REQUIRE_FALSE(sim.divergence());
-        std::cout << "[measured] " << threads << " thread(s), 1,000 spheres, 600 steps, up to "
-                  << c->most_contacts << " contacts, " << c->fast().neighbor_list().builds()
+        std::cout << "[measured] " << what << ", " << threads
+                  << " thread(s), 1,000 spheres, 600 steps, up to " << c->most_contacts
+                  << " contacts, " << c->fast().neighbor_list().builds()
                   << " list builds: largest difference to the reference " << c->worst_force
                   << " (force), " << c->worst_torque << " (torque), " << c->worst_energy
                   << " (energy), " << c->worst_dissipation << " (dissipation), relative\n";
@@ -119,4 +124,16 @@ TEST_CASE("reference contacts: the contact loop equals every pair in one plain l
         CHECK(c->worst_dissipation < 1e-10);
     }
     set_thread_count(before);
+}
+
+}  // namespace
+
+TEST_CASE("reference contacts: the contact loop equals every pair in one plain loop",
+          "[contact][reference]") {
+    compare_with_reference(materials, "no cohesion");
+}
+
+TEST_CASE("reference contacts: with cohesion the contact loop equals the plain loop",
+          "[contact][reference][cohesion]") {
+    compare_with_reference(cohesive, "cohesion");
 }
