@@ -42,6 +42,7 @@ add_library(fiberdem_app STATIC
   verify/modal_cases.cpp
   verify/cantilever_cases.cpp
   verify/hertz_case.cpp
+  verify/advanced_cases.cpp
   verify/critical_step_study.cpp
   verify/stability_study.cpp
   verify/report.cpp

@@ -16,6 +16,9 @@ std::vector<VerifyCase> all_cases(bool quick) {
     cases.push_back(hertz_wall_case(HertzMeasure::contact_time, 1.0, quick));
     cases.push_back(hertz_wall_case(HertzMeasure::restitution, 1.0, quick));
     cases.push_back(hertz_wall_case(HertzMeasure::restitution, 0.5, quick));
+    cases.push_back(plastic_case(quick));
+    cases.push_back(strength_case(quick));
+    cases.push_back(cohesion_case(quick));
     return cases;
 }
 

@@ -75,6 +75,16 @@ enum class HertzMeasure { contact_time, restitution };
 /// coefficient of restitution.
 VerifyCase hertz_wall_case(HertzMeasure measure, double e, bool quick);
 
+/// A plastic bond turned in one plane to 3x its elastic limit and released: the residual
+/// rotation against total - 2 asin(M_p / (2 k_b)) (= total - M_p / k_b to O(phi^3)).
+VerifyCase plastic_case(bool quick);
+
+/// A bond pulled at constant speed breaks at the elongation sigma_t s_0 / Y*.
+VerifyCase strength_case(bool quick);
+
+/// A cohesive pair at rest settles at the root of Hertz force = k_c A_c(delta).
+VerifyCase cohesion_case(bool quick);
+
 /// Every case, in report order.
 std::vector<VerifyCase> all_cases(bool quick);
 
