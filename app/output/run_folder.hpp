@@ -33,7 +33,8 @@ struct OutFolder {
 
 /// True for the names of the files a fiberdem run writes into its folder (run.json, energy.csv,
 /// breaks.csv, the .pvd collections, numbered .vtu files, walls.vtu, the checkpoints, and a
-/// "*.tmp" left by a write that was cut off). A folder whose entries all have such names is a run folder.
+/// "*.tmp" left by a write that was cut off). A folder whose entries all have such names is a
+/// run folder.
 bool is_run_output_name(std::string_view name);
 
 /// The entries of `dir` that a run does not write, up to `max` names (for messages).
