@@ -35,6 +35,7 @@ add_library(fiberdem_app STATIC
   output/pvd_collection.cpp
   output/series_writer.cpp
   output/output_thread.cpp
+  output/breaks_csv.cpp
   output/energy_csv.cpp
   verify/verify.cpp
   verify/verify_case.cpp
@@ -47,6 +48,7 @@ add_library(fiberdem_app STATIC
   verify/cantilever_cases.cpp
   verify/tapered_cantilever_case.cpp
   verify/hertz_case.cpp
+  verify/advanced_cases.cpp
   verify/critical_step_study.cpp
   verify/stability_study.cpp
   verify/report.cpp

@@ -70,6 +70,12 @@ LoopResult run_time_loop(const RunOptions& opt, RunSetup& run, RunOutputs& out,
     const long steps = run.steps;
     LoopResult r;
     r.setup_seconds = seconds_since(run.started);
+    // The first evaluation's breaks; a resume's first evaluation was of the scene's initial
+    // state, which the checkpoint replaced: its breaks are in breaks.csv already or never were.
+    if (run.resume)
+        run.model.bonds.take_breaks();
+    else
+        out.record_breaks(sim, run.model.bonds);
     if (!run.resume) out.write_state(sim);
     // Outputs every output_every steps: output times are exact multiples of dt.
     const long output_every =
@@ -109,6 +115,7 @@ LoopResult run_time_loop(const RunOptions& opt, RunSetup& run, RunOutputs& out,
             r.status = RunStatus::diverged;
             break;
         }
+        out.record_breaks(sim, run.model.bonds);
         if (s % output_every == 0) {
             out.write_state(sim);
             last_output_step = s;

@@ -18,7 +18,8 @@ using Clock = std::chrono::steady_clock;
 /// then contacts and walls: counts, the walls' work, and each wall's force (the spheres' force
 /// on it, in the order of [[walls]]); then, with clamped ends, the clamps' work and each end's
 /// load.
-std::vector<std::string> energy_columns(const Scene& scene, const std::vector<ClampEnd>& ends) {
+std::vector<std::string> energy_columns(const RunSetup& run) {
+    const Scene& scene = run.scene;
     std::vector<std::string> columns = {"step",
                                         "time",
                                         "kinetic",
@@ -38,9 +39,15 @@ std::vector<std::string> energy_columns(const Scene& scene, const std::vector<Cl
     for (std::size_t w = 0; w < scene.walls.size(); ++w)
         for (const char* axis : {"x", "y", "z"})
             columns.push_back("wall_" + std::to_string(w) + "_force_" + axis);
-    if (ends.empty()) return columns;
+    // With strengths, the breaks by cause (BreakCause), counted since t = 0.
+    if (bond_strengths(run.model))
+        for (const char* c : {"broken_stretch", "broken_tension", "broken_shear"})
+            columns.push_back(c);
+    // With plastic bonds, the work of their flow since t = 0 (in total).
+    if (plastic_bonds(run.model)) columns.push_back("plastic_work");
+    if (run.clamp_ends.empty()) return columns;
     columns.push_back("clamp_work");
-    for (std::string& c : clamp_columns(ends)) columns.push_back(std::move(c));
+    for (std::string& c : clamp_columns(run.clamp_ends)) columns.push_back(std::move(c));
     return columns;
 }
 
@@ -92,7 +99,7 @@ SeriesWriter open_series(const RunSetup& run, const std::filesystem::path& dir) 
 /// energy.csv: new, or a resume's continued after the series is cut back to its checkpoint.
 EnergyCsv open_energy_csv(const RunSetup& run, SeriesWriter& writer,
                           const std::filesystem::path& dir) {
-    const std::vector<std::string> columns = energy_columns(run.scene, run.clamp_ends);
+    const std::vector<std::string> columns = energy_columns(run);
     if (!run.resume) return EnergyCsv(dir / "energy.csv", columns);
     const std::size_t outputs = outputs_at_start(run);
     if (writer.continue_series(outputs) != outputs) {
@@ -109,6 +116,8 @@ RunOutputs::RunOutputs(const RunOptions& opt, const RunSetup& run, std::filesyst
       dir_(std::move(dir)),
       writer_(open_series(run, dir_)),
       csv_(open_energy_csv(run, writer_, dir_)),
+      strengths_(bond_strengths(run.model)),
+      plastic_(plastic_bonds(run.model)),
       contacts_(*run.sim),
       info_(start_info(opt, run, *run.sim)),
       sync_output_(opt.sync_output ||
@@ -116,7 +125,17 @@ RunOutputs::RunOutputs(const RunOptions& opt, const RunSetup& run, std::filesyst
                        output_copy_budget),
       output_index_(outputs_at_start(run)),
       output_thread_(!sync_output_) {
+    // Every bond that breaks, as found: a resume's file cut back to its checkpoint.
+    if (run.model.bonds.size() > 0)
+        breaks_csv_ = run.resume ? BreaksCsv::continued(dir_ / "breaks.csv",
+                                                        static_cast<double>(run.first_step))
+                                 : BreaksCsv(dir_ / "breaks.csv");
     write_json(dir_ / "run.json", info_);
+}
+
+void RunOutputs::record_breaks(const Simulation& sim, Bonds& bonds) {
+    if (!bonds.breaks.empty() && breaks_csv_)
+        breaks_csv_->rows(sim.steps(), bonds.take_breaks(), bonds, sim.particles());
 }
 
 void RunOutputs::write_state(const Simulation& sim) {
@@ -164,6 +183,9 @@ void RunOutputs::write_state(const Simulation& sim) {
     row.push_back(e.work - sim.clamp_work());
     for (const Vec3& f : contacts_.wall_forces(run_.scene))
         row.insert(row.end(), {f.x(), f.y(), f.z()});
+    if (strengths_)
+        for (const std::uint64_t n : model.bonds.broken_by) row.push_back(static_cast<double>(n));
+    if (plastic_) row.push_back(e.plastic_work);
     if (!run_.clamp_ends.empty()) {
         row.push_back(sim.clamp_work());
         for (const ClampEnd& end : run_.clamp_ends) {

@@ -7,7 +7,9 @@
 #include <cstddef>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <optional>
 
+#include "app/output/breaks_csv.hpp"
 #include "app/output/energy_csv.hpp"
 #include "app/output/output_thread.hpp"
 #include "app/output/series_writer.hpp"
@@ -28,6 +30,9 @@ class RunOutputs {
 
     /// The current state: its particles, bonds and moving walls, and a row of energy.csv.
     void write_state(const Simulation& sim);
+    /// The bonds that broke since the last call, to breaks.csv (the first evaluation's at step
+    /// 0, then after every step that did not diverge).
+    void record_breaks(const Simulation& sim, Bonds& bonds);
     /// A checkpoint of the current state, once the outputs it counts are on disk.
     void write_checkpoint(const Simulation& sim, long last_output_step);
     /// Waits for the output thread (its time counts as output time).
@@ -45,6 +50,8 @@ class RunOutputs {
     std::filesystem::path dir_;
     SeriesWriter writer_;
     EnergyCsv csv_;
+    bool strengths_, plastic_;  ///< energy.csv counts breaks by cause, books plastic work
+    std::optional<BreaksCsv> breaks_csv_;  ///< when there are bonds
     ContactObservers contacts_;
     nlohmann::json info_;
     bool sync_output_;

@@ -15,6 +15,7 @@
 // and the relative angular velocity (bending, twist): it vanishes for any rigid motion, always
 // dissipates, and conserves both momenta exactly.
 
+#include <cstdint>
 #include <type_traits>
 
 #include "lib/bond/bond_coefficients.hpp"
@@ -48,6 +49,13 @@ struct BondEndsOf {
 };
 using BondEnds = BondEndsOf<double>;
 
+/// Fully plastic moments of one bond (S = double) or of W bonds (Plastic evaluations).
+template <class S>
+struct BondYieldOf {
+    S M_p;  ///< bending [N m]
+    S T_p;  ///< twist [N m]
+};
+
 /// What the bond does. Force on i is -force_on_j.
 template <class S>
 struct BondResultOf {
@@ -64,6 +72,15 @@ struct BondResultOf {
     double twist_moment = 0.0;    ///< elastic moment on j about the axis [N m] (Observe)
     double strain = 0.0;          ///< (s - s_0) / s_0 [-] (Observe)
     bool broken = false;          ///< s > s_max: no force, the bond is gone for good
+    // The elastic springs' loads (Stress only): what the beam strength criterion reads.
+    S tension = 0.0;  ///< k_n (s - s_0), positive = tension [N]
+    S shear = 0.0;    ///< |k_t s_t| [N]
+    S bending = 0.0;  ///< |elastic moment on j perpendicular to the axis| [N m]
+    S twist = 0.0;    ///< |elastic moment on j about the axis| [N m]
+    // Plastic only: the work of this evaluation's plastic flow (> 0 when the bond yielded), and
+    // the rest relative rotation that the flow leaves (q_i^* Delta_e^* q_j).
+    S plastic = 0.0;  ///< [J]
+    Eigen::Quaternion<S> q_rel0{S(1.0), S(0.0), S(0.0), S(0.0)};
 };
 using BondResult = BondResultOf<double>;
 
@@ -73,11 +90,17 @@ using BondResult = BondResultOf<double>;
 /// output-only quantities (strain, shear force, moments), which the time loop skips. Always
 /// inlined into the bond loop, so that the result never goes through memory.
 /// k: the bond's stiffness and damping (BondScalesOf::at of its rest length); s_max: its
-/// breaking length (S = double only).
-template <bool Bending, bool Damping, bool Observe = true, class S = double>
+/// breaking length (S = double only). Stress adds the elastic loads that the strength criterion
+/// reads (tension, shear, bending, twist), branch-free in lanes too. Plastic (with Bending):
+/// the bending and twisting moments are capped at yield->M_p, T_p, and the flow beyond them is
+/// returned in `plastic` and `q_rel0` (docs/bond_model.md).
+template <bool Bending, bool Damping, bool Observe = true, class S = double, bool Stress = false,
+          bool Plastic = false>
 [[gnu::always_inline]] inline BondResultOf<S> evaluate(const BondStiffnessOf<S>& c, double s_max,
                                                        const BondRestOf<S>& rest,
-                                                       const BondEndsOf<S>& e) {
+                                                       const BondEndsOf<S>& e,
+                                                       const BondYieldOf<S>* yield = nullptr) {
+    static_assert(Bending || !Plastic, "plastic flow needs the bending and twisting springs");
     using V = Eigen::Matrix<S, 3, 1>;
     using Q = Eigen::Quaternion<S>;
     using std::sqrt;
@@ -115,12 +138,40 @@ template <bool Bending, bool Damping, bool Observe = true, class S = double>
     out.torque_on_i = A_i.cross(k_t_s_t);
     out.torque_on_j = k_t_s_t.cross(A_j);
     out.energy += S(0.5) * k_t_s_t.dot(s_t);
+    if constexpr (Stress) {
+        out.tension = -F_n;
+        out.shear = sqrt(k_t_s_t.squaredNorm());
+    }
 
     if constexpr (Bending) {
         // Deviation of the relative rotation from its rest value, as a world-frame rotation.
         const Q delta = e.q_j * rest.q_rel0.conjugate() * e.q_i.conjugate();
-        const S w_d = delta.w();
-        const V v = delta.vec();
+        S w_d = delta.w();
+        V v = delta.vec();
+        if constexpr (Plastic) {
+            // Return mapping: the bending and twisting parts of v are scaled back so that their
+            // spring moments 2 k |v_part| (= k phi to O(phi^3)) stay within M_p and T_p; the
+            // rest rotation follows the rest of the deviation. The work of the flow is the
+            // capped moment times the plastic increment of 2 |v_part|, M_p (m - M_p)/k, which
+            // is the trapezoid rule over a step that is capped at both ends (the energy drop,
+            // (m^2 - M_p^2)/(2k), would add (m - M_p)^2/(2k) per step: an O(dt) drift of total).
+            const S one(1.0);
+            const S v_tw = v.dot(t);
+            const V v_b = v - v_tw * t;
+            const S v_b2 = v_b.squaredNorm();
+            const S m_b = (S(2.0) * c.k_b) * sqrt(v_b2);
+            const S m_tw = (S(2.0) * c.k_tw) * sqrt(v_tw * v_tw);
+            const S keep_b = if_greater(m_b, yield->M_p, yield->M_p / m_b, one);
+            const S keep_tw = if_greater(m_tw, yield->T_p, yield->T_p / m_tw, one);
+            v = keep_b * v_b + (keep_tw * v_tw) * t;
+            // M_p (m - M_p)/k = 4 k keep (1 - keep) |v_part|^2, finite when M_p is infinite.
+            out.plastic = S(4.0) * (c.k_b * (keep_b * (one - keep_b)) * v_b2 +
+                                    c.k_tw * (keep_tw * (one - keep_tw)) * (v_tw * v_tw));
+            const S w_abs = sqrt(one - v.squaredNorm());
+            w_d = if_greater(S(0.0), w_d, -w_abs, w_abs);
+            // Delta_e = q_j q_rel0'^* q_i^*: the rest rotation that leaves the capped deviation.
+            out.q_rel0 = e.q_i.conjugate() * Q(w_d, -v.x(), -v.y(), -v.z()) * e.q_j;
+        }
         const S v_t = v.dot(t);
         // U_rot = 2 k_b (|v|^2 - (v.t)^2) + 2 k_tw (v.t)^2 and g = dU_rot/dv.
         const S k_b = c.k_b;
@@ -135,6 +186,13 @@ template <bool Bending, bool Damping, bool Observe = true, class S = double>
         const V torque_rot_i = S(0.5) * (w_g - v_x_g) - k_tw_b_v_t * t.cross(v);
         out.torque_on_i += torque_rot_i;
         out.torque_on_j += torque_rot_j;
+        if constexpr (Stress) {
+            // |M|^2 - M_tw^2 >= 0 up to round-off, which the guard keeps from the square root.
+            const S m_tw = torque_rot_j.dot(t);
+            const S m_b2 = torque_rot_j.squaredNorm() - m_tw * m_tw;
+            out.twist = sqrt(m_tw * m_tw);
+            out.bending = sqrt(if_greater(m_b2, S(0.0), m_b2, S(0.0)));
+        }
         if constexpr (Observe && scalar) {
             out.twist_moment = torque_rot_j.dot(t);
             out.bending_moment = (torque_rot_j - out.twist_moment * t).norm();
@@ -181,14 +239,36 @@ template <bool Bending, bool Damping, bool Observe = true, class S = double>
 }
 
 /// The same for one bond, or W bonds of one coefficient set, from the set and the rest length.
-template <bool Bending, bool Damping, bool Observe = true, class S = double>
+template <bool Bending, bool Damping, bool Observe = true, class S = double, bool Stress = false,
+          bool Plastic = false>
 [[gnu::always_inline]] inline BondResultOf<S> evaluate(const BondCoefficients& c,
                                                        const BondRestOf<S>& rest,
                                                        const BondEndsOf<S>& e) {
     const BondScales& k = c.scales;
     const BondScalesOf<S> scales{S(k.Y_A), S(k.G_A), S(k.Y_I), S(k.G_J),
                                  S(k.C_n), S(k.C_t), S(k.C_b), S(k.C_tw)};
-    return evaluate<Bending, Damping, Observe, S>(scales.at(rest.s_0), c.s_max, rest, e);
+    const BondYieldOf<S> yield{S(c.M_p), S(c.T_p)};
+    return evaluate<Bending, Damping, Observe, S, Stress, Plastic>(scales.at(rest.s_0), c.s_max,
+                                                                   rest, e, &yield);
+}
+
+/// How a bond broke: beyond maxDistanceBond, or by the beam criterion in tension or shear.
+enum class BreakCause : std::uint8_t { stretch = 0, tension = 1, shear = 2 };
+inline constexpr int break_causes = 3;
+inline const char* name(BreakCause c) {
+    return c == BreakCause::stretch ? "stretch" : c == BreakCause::tension ? "tension" : "shear";
+}
+
+/// The beam criterion of Potyondy & Cundall (2004) on the elastic loads of a Stress evaluation:
+/// sigma = T/A + |M_b| r*/I, tau = |F_t|/A + |M_tw| r*/J (J = 2I). Tension when sigma >=
+/// sigma_t, else shear when tau >= tau_s, else nothing (-1).
+inline int strength_break(const BondCoefficients& c, double tension, double shear, double bending,
+                          double twist) {
+    const double sigma = tension / c.A + bending * c.r_star / c.I_area;
+    const double tau = shear / c.A + twist * c.r_star / (2.0 * c.I_area);
+    if (sigma >= c.tensile_strength) return static_cast<int>(BreakCause::tension);
+    if (tau >= c.shear_strength) return static_cast<int>(BreakCause::shear);
+    return -1;
 }
 
 /// Rest state for a bond created now (keep_original_shape on): zero force and torque exactly.

@@ -7,11 +7,14 @@ add_executable(lib_tests
   bond/bond_lanes_test.cpp
   bond/bond_dynamics_test.cpp
   bond/bond_time_step_test.cpp
+  bond/bond_strength_test.cpp
+  bond/bond_plastic_test.cpp
   contact/hertz_mindlin_test.cpp
   contact/contact_lanes_test.cpp
   contact/hertz_restitution_test.cpp
   contact/sphere_contact_term_test.cpp
   contact/reference_contacts_test.cpp
+  contact/cohesion_test.cpp
   contact/sphere_contact_gradient_test.cpp
   contact/fiber_contact_test.cpp
   wall/plane_wall_test.cpp

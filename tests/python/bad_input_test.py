@@ -49,6 +49,22 @@ CASES = [
      STRAIGHT, ["overlap"]),
     ("Poisson ratio out of range", scene(GOOD_FIBER).replace("0.3", "0.7"), STRAIGHT,
      ["fiberPoissonsRatio", "0.7", "[0, 0.5)"]),
+    ("negative tensile strength",
+     scene(GOOD_FIBER).replace("fiberPoissonsRatio = 0.3", "fiberPoissonsRatio = 0.3\nfiberTensileStrength = -1.0e5"),
+     STRAIGHT, ["materials.straw.fiberTensileStrength", "-100000", "> 0"]),
+    ("infinite shear strength",
+     scene(GOOD_FIBER).replace("fiberPoissonsRatio = 0.3", "fiberPoissonsRatio = 0.3\nfiberShearStrength = inf"),
+     STRAIGHT, ["materials.straw.fiberShearStrength", "finite"]),
+    ("yield stress without bending",
+     scene(GOOD_FIBER, "duration = 0.01\nbending = \"off\"").replace(
+         "fiberPoissonsRatio = 0.3", "fiberPoissonsRatio = 0.3\nfiberYieldStress = 1.0e5"),
+     STRAIGHT, ["materials.straw.fiberYieldStress", "bending", "off"]),
+    ("zero yield stress",
+     scene(GOOD_FIBER).replace("fiberPoissonsRatio = 0.3", "fiberPoissonsRatio = 0.3\nfiberYieldStress = 0"),
+     STRAIGHT, ["materials.straw.fiberYieldStress", "> 0"]),
+    ("negative cohesion",
+     scene(GOOD_FIBER).replace("fiberPoissonsRatio = 0.3", "fiberPoissonsRatio = 0.3\ncohesionEnergyDensity = -5.0"),
+     STRAIGHT, ["materials.straw.cohesionEnergyDensity", "-5", ">= 0"]),
     ("TOML syntax error", scene(GOOD_FIBER) + "\nthis is not toml\n", STRAIGHT, ["syntax"]),
 ]
 
