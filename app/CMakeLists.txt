@@ -37,6 +37,7 @@ add_library(fiberdem_app STATIC
   output/output_thread.cpp
   output/breaks_csv.cpp
   output/energy_csv.cpp
+  output/csv_cut.cpp
   verify/verify.cpp
   verify/verify_case.cpp
   verify/cases.cpp

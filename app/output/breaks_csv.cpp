@@ -8,7 +8,7 @@
 #include <string>
 #include <utility>
 
-#include "app/output/atomic_file.hpp"
+#include "app/output/csv_cut.hpp"
 
 namespace fiberdem::app {
 
@@ -25,21 +25,7 @@ BreaksCsv::BreaksCsv(std::filesystem::path path) : path_(std::move(path)) {
 BreaksCsv BreaksCsv::continued(std::filesystem::path path, double last_step) {
     BreaksCsv csv;
     csv.path_ = std::move(path);
-    std::ifstream in(csv.path_);
-    if (!in) throw std::runtime_error(csv.path_.string() + ": cannot open the run's breaks.csv");
-    std::string line, kept;
-    if (!std::getline(in, line) || line != header())
-        throw std::runtime_error(csv.path_.string() + ": its header is not breaks.csv's");
-    kept = line + "\n";
-    // Whole rows only (each is written at once, ending in a newline).
-    while (std::getline(in, line) && !in.eof()) {
-        char* end = nullptr;
-        const double step = std::strtod(line.c_str(), &end);
-        if (end == line.c_str() || step > last_step) break;
-        kept += line + "\n";
-    }
-    in.close();
-    write_text_file_atomically(csv.path_, kept);
+    cut_csv_after(csv.path_, header(), last_step, "breaks.csv");
     csv.out_.open(csv.path_, std::ios::out | std::ios::app);
     if (!csv.out_) throw std::runtime_error(csv.path_.string() + ": cannot open for writing");
     return csv;

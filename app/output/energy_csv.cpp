@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "app/output/atomic_file.hpp"
+#include "app/output/csv_cut.hpp"
 
 namespace fiberdem::app {
 
@@ -41,24 +42,10 @@ EnergyCsv EnergyCsv::continued(std::filesystem::path path, std::vector<std::stri
     EnergyCsv csv;
     csv.path_ = std::move(path);
     csv.columns_ = std::move(columns);
-    std::ifstream in(csv.path_);
-    if (!in) throw std::runtime_error(csv.path_.string() + ": cannot open the run's energy.csv");
     std::string header;
     for (std::size_t c = 0; c < csv.columns_.size(); ++c)
         header += (c > 0 ? "," : "") + csv.columns_[c];
-    std::string line, kept;
-    if (!std::getline(in, line) || line != header)
-        throw std::runtime_error(csv.path_.string() + ": its header is not this run's columns");
-    kept = line + "\n";
-    // Whole rows only (a row ends in a newline: row() writes each at once).
-    while (std::getline(in, line) && !in.eof()) {
-        char* end = nullptr;
-        const double step = std::strtod(line.c_str(), &end);
-        if (end == line.c_str() || step > last_step) break;
-        kept += line + "\n";
-    }
-    in.close();
-    write_text_file_atomically(csv.path_, kept);
+    cut_csv_after(csv.path_, header, last_step, "energy.csv");
     csv.out_.open(csv.path_, std::ios::out | std::ios::app);
     if (!csv.out_) throw std::runtime_error(csv.path_.string() + ": cannot open for writing");
     return csv;
