@@ -27,11 +27,26 @@ inline constexpr auto material_keys = std::to_array<std::string_view>(
      "fiberTangentialDampingRatio", "youngsModulus", "poissonsRatio", "coefficientRestitution",
      "coefficientFriction", "fiberTensileStrength", "fiberShearStrength", "fiberYieldStress",
      "cohesionEnergyDensity"});
-inline constexpr auto fiber_keys = std::to_array<std::string_view>(
-    {"file", "material", "radius", "spacing", "maxDistanceBond", "maxDistanceBondFactor",
-     "keep_original_shape", "fit", "fixed_first", "fixed_last", "velocity", "groups", "scale",
-     "rotate", "translate", "copies", "fixed_first_velocity", "fixed_last_velocity",
-     "fixed_first_angular_velocity", "fixed_last_angular_velocity"});
+inline constexpr auto fiber_keys = std::to_array<std::string_view>({"file",
+                                                                    "material",
+                                                                    "radius",
+                                                                    "spacing",
+                                                                    "maxDistanceBond",
+                                                                    "maxDistanceBondFactor",
+                                                                    "keep_original_shape",
+                                                                    "fit",
+                                                                    "fixed_first",
+                                                                    "fixed_last",
+                                                                    "velocity",
+                                                                    "groups",
+                                                                    "scale",
+                                                                    "rotate",
+                                                                    "translate",
+                                                                    "copies",
+                                                                    "fixed_first_velocity",
+                                                                    "fixed_last_velocity",
+                                                                    "fixed_first_angular_velocity",
+                                                                    "fixed_last_angular_velocity"});
 /// Keys of a [[spheres]] table: loose spheres from a sphere file.
 inline constexpr auto sphere_keys =
     std::to_array<std::string_view>({"file", "material", "radius", "copies"});
