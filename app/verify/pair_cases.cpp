@@ -65,6 +65,23 @@ auto damped_oscillator(double u_0, double omega_0, double D) {
     };
 }
 
+/// The run of an axial pair case: make() stretched along x by u_0 from its rest length s_0 and
+/// released; the error against the damped oscillator of omega_0 and D, sampled over 3 periods.
+template <class Make>
+void run_axial_pair(VerifyCase& c, Make make, double u_0, double s_0, double omega_0, double D) {
+    const auto exact = damped_oscillator(u_0, omega_0, D);
+    const auto [dt_sample, samples] = sampling_over(c, 3.0 * 2.0 * pi / omega_0);
+    c.run = [=](double dt) {
+        BondedSystem s = make();
+        s.p.position[1].x() += u_0;
+        Simulation sim(s.p, bond_terms(s), dt, 0.0);
+        return sampled_run(sim, dt, dt_sample, samples, [&](double t) {
+            const double u = (s.p.position[1] - s.p.position[0]).norm() - s_0;
+            return std::abs(u - exact(t)) / u_0;
+        });
+    };
+}
+
 }  // namespace
 
 VerifyCase axial_pair_case(double D, bool quick) {
@@ -72,7 +89,6 @@ VerifyCase axial_pair_case(double D, bool quick) {
     auto make = [m] { return straight_chain(2, r_eq, rho_eq, s_0_eq, m, true); };
     BondedSystem probe = make();
     const double omega_0 = std::sqrt(probe.bonds.stiffness(0).k_n / probe.bonds.coeff(0).m_star);
-    const double T = 2.0 * pi / omega_0;
     const double u_0 = 0.01 * s_0_eq;
 
     VerifyCase c;
@@ -86,17 +102,7 @@ VerifyCase axial_pair_case(double D, bool quick) {
         "(omega_0 dt)^2: Verlet's phase error (omega dt)^2/24 per radian over 3 periods is "
         "0.79 (omega_0 dt)^2";
 
-    const auto exact = damped_oscillator(u_0, omega_0, D);
-    const auto [dt_sample, samples] = sampling_over(c, 3.0 * T);
-    c.run = [=](double dt) {
-        BondedSystem s = make();
-        s.p.position[1].x() += u_0;
-        Simulation sim(s.p, bond_terms(s), dt, 0.0);
-        return sampled_run(sim, dt, dt_sample, samples, [&](double t) {
-            const double u = (s.p.position[1] - s.p.position[0]).norm() - s_0_eq;
-            return std::abs(u - exact(t)) / u_0;
-        });
-    };
+    run_axial_pair(c, make, u_0, s_0_eq, omega_0, D);
     return c;
 }
 
@@ -171,7 +177,6 @@ VerifyCase unequal_pair_axial_case(bool quick) {
     const double m_i = rho_i * 4.0 / 3.0 * pi * r_i * r_i * r_i;
     const double m_j = rho_j * 4.0 / 3.0 * pi * r_j * r_j * r_j;
     const double omega_0 = std::sqrt(k_n * (m_i + m_j) / (m_i * m_j));
-    const double T = 2.0 * pi / omega_0;
     const double u_0 = 0.01 * s_0;
     BondedSystem probe = make();
 
@@ -187,17 +192,7 @@ VerifyCase unequal_pair_axial_case(bool quick) {
     c.dt_critical = critical_step(probe.p, bond_terms(probe));
     second_order_ladder(c, halving_ladder(0.5, quick ? 4 : 7), omega_0, 1.0);
     c.tolerance_note = "(omega_0 dt)^2, as the equal pair";
-    const auto exact = damped_oscillator(u_0, omega_0, D);
-    const auto [dt_sample, samples] = sampling_over(c, 3.0 * T);
-    c.run = [=](double dt) {
-        BondedSystem s = make();
-        s.p.position[1].x() += u_0;
-        Simulation sim(s.p, bond_terms(s), dt, 0.0);
-        return sampled_run(sim, dt, dt_sample, samples, [&](double t) {
-            const double u = (s.p.position[1] - s.p.position[0]).norm() - s_0;
-            return std::abs(u - exact(t)) / u_0;
-        });
-    };
+    run_axial_pair(c, make, u_0, s_0, omega_0, D);
     return c;
 }
 
